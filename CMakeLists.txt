@@ -1,0 +1,109 @@
+cmake_minimum_required(VERSION 3.16)
+project(passive_force_control)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+add_compile_options(-Wall -Wextra -Wno-unused-parameter)
+
+set(PFC_CATKIN_COMPONENTS
+  roscpp nodelet pluginlib message_generation std_msgs std_srvs geometry_msgs
+  nav_msgs sensor_msgs trajectory_msgs visualization_msgs diagnostic_msgs diagnostic_updater
+  rosgraph_msgs tf2 tf2_ros tf2_eigen tf2_geometry_msgs)
+find_package(catkin REQUIRED COMPONENTS ${PFC_CATKIN_COMPONENTS})
+find_package(Eigen3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+
+# Every .msg in msg/ is generated; components add their own files there.
+add_message_files(DIRECTORY msg)
+generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES pfc_model
+  CATKIN_DEPENDS roscpp nodelet pluginlib message_runtime std_msgs std_srvs geometry_msgs
+                 nav_msgs sensor_msgs trajectory_msgs visualization_msgs diagnostic_msgs
+                 diagnostic_updater rosgraph_msgs tf2 tf2_ros tf2_eigen tf2_geometry_msgs
+  DEPENDS EIGEN3)
+
+include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
+
+# --- helpers shared by the components ---------------------------------------------------------
+set(PFC_BENCHMARKS "" CACHE INTERNAL "benchmark binaries run by make bench")
+if(CATKIN_ENABLE_TESTING)
+  find_package(rostest REQUIRED)
+  find_package(GTest REQUIRED)
+endif()
+find_package(benchmark QUIET)
+
+# pfc_add_gtest(name SOURCES ... LIBRARIES ...): a plain gtest binary run by ctest.
+function(pfc_add_gtest name)
+  if(NOT CATKIN_ENABLE_TESTING)
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  catkin_add_gtest(${name} ${ARG_SOURCES} WORKING_DIRECTORY ${PROJECT_SOURCE_DIR})
+  target_link_libraries(${name} ${ARG_LIBRARIES} GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE PFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+
+# pfc_add_rostest_gtest(name test_file SOURCES ... LIBRARIES ...): a gtest node run by rostest.
+function(pfc_add_rostest_gtest name test_file)
+  if(NOT CATKIN_ENABLE_TESTING)
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_rostest_gtest(${name} ${test_file} ${ARG_SOURCES})
+  target_link_libraries(${name} ${ARG_LIBRARIES} ${catkin_LIBRARIES} GTest::gtest)
+  add_dependencies(${name} ${PROJECT_NAME}_generate_messages_cpp)
+  target_compile_definitions(${name} PRIVATE PFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+endfunction()
+
+# pfc_add_benchmark(name SOURCES ... LIBRARIES ...): a Google Benchmark binary for make bench.
+function(pfc_add_benchmark name)
+  if(NOT benchmark_FOUND)
+    message(WARNING "libbenchmark-dev not found: ${name} is not built")
+    return()
+  endif()
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
+  add_executable(${name} ${ARG_SOURCES})
+  target_link_libraries(${name} ${ARG_LIBRARIES} benchmark::benchmark)
+  target_compile_definitions(${name} PRIVATE PFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+  set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
+  set(PFC_BENCHMARKS ${PFC_BENCHMARKS} ${name} CACHE INTERNAL "")
+endfunction()
+
+# --- vehicle model library (no ROS) -----------------------------------------------------------
+add_library(pfc_model
+  src/model/parameter_reader.cpp
+  src/model/firefly_parameters.cpp
+  src/model/rotor_allocation.cpp
+  src/model/firefly_dynamics.cpp
+  src/model/quaternion_utils.cpp)
+target_include_directories(pfc_model PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+target_link_libraries(pfc_model PUBLIC yaml-cpp)
+
+pfc_add_gtest(test_model
+  SOURCES test/model/test_rotor_allocation.cpp test/model/test_firefly_dynamics.cpp
+          test/model/test_quaternion_utils.cpp test/model/test_firefly_parameters.cpp
+  LIBRARIES pfc_model)
+pfc_add_benchmark(bench_model SOURCES benchmarks/bench_model.cpp LIBRARIES pfc_model)
+
+# --- components, one file each (estimation, world, controllers) ------------------------------
+# PFC_COMPONENTS selects which to build (all by default); each is cmake/<name>.cmake.
+set(PFC_COMPONENTS "estimation;sim;mpc;admittance;scenarios" CACHE STRING "components to build")
+foreach(component ${PFC_COMPONENTS})
+  include(${PROJECT_SOURCE_DIR}/cmake/${component}.cmake OPTIONAL)
+endforeach()
+
+# --- install ----------------------------------------------------------------------------------
+install(TARGETS pfc_model
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(DIRECTORY config launch sim rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(FILES nodelets.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

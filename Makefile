@@ -1,0 +1,67 @@
+# passive_force_control: the two main commands are `make demo` and `make test`.
+SHELL := /bin/bash
+.SHELLFLAGS := -eo pipefail -c
+export PATH := /usr/bin:/bin:/usr/sbin:/sbin:$(PATH)
+
+BUILD_DIR ?= build
+JOBS ?= 2
+OUT_DIR ?= out
+CTEST_ARGS ?=
+CMAKE_ARGS ?=
+ABS_BUILD := $(abspath $(BUILD_DIR))
+DEPS_STAMP := $(ABS_BUILD)/.deps-ok
+
+.PHONY: all deps build test bench demo lint format rviz clean help
+
+all: build
+
+help:
+	@echo "make demo    install what is missing, build, run the main job (plots + metrics in out/)"
+	@echo "make test    install, build, run every unit test and rostest through ctest"
+	@echo "make deps    install the Debian packages (and extras) the package needs"
+	@echo "make build   build into $(BUILD_DIR)/ (devel space: $(BUILD_DIR)/devel)"
+	@echo "make bench   run the Google Benchmarks, JSON into $(OUT_DIR)/bench/"
+	@echo "make rviz    watch the transport scenario live in rviz"
+	@echo "make lint    catkin_lint and clang-format check"
+	@echo "source scripts/env.sh   a shell where roslaunch/rostest find the package"
+
+deps:
+	@bash scripts/install_deps.sh
+
+$(ABS_BUILD)/CMakeCache.txt:
+	@mkdir -p $(ABS_BUILD)
+	env -u ROS_PACKAGE_PATH -u CMAKE_PREFIX_PATH -u ROS_MASTER_URI \
+	  $(if $(wildcard .deps/prefix),CMAKE_PREFIX_PATH=$(abspath .deps/prefix)) \
+	  cmake -S . -B $(ABS_BUILD) -DCMAKE_BUILD_TYPE=Release -DCATKIN_ENABLE_TESTING=ON \
+	  -DCATKIN_DEVEL_PREFIX=$(ABS_BUILD)/devel $(CMAKE_ARGS) >$(ABS_BUILD)/configure.log 2>&1 || \
+	  { tail -40 $(ABS_BUILD)/configure.log; rm -f $(ABS_BUILD)/CMakeCache.txt; exit 1; }
+
+build: deps $(ABS_BUILD)/CMakeCache.txt
+	@env -u ROS_PACKAGE_PATH -u CMAKE_PREFIX_PATH cmake --build $(ABS_BUILD) -j$(JOBS) -- --no-print-directory 2>&1 | \
+	  { grep -vE '^\[ *[0-9]+%\] (Built target|Generating)' || true; }
+	@env -u ROS_PACKAGE_PATH -u CMAKE_PREFIX_PATH cmake --build $(ABS_BUILD) -j$(JOBS) --target tests -- --no-print-directory 2>&1 | \
+	  { grep -vE '^\[ *[0-9]+%\] (Built target|Generating)|^(Scanning|Consolidate)' || true; }
+	@echo "[build] done: $(ABS_BUILD)"
+
+test: build
+	@cd $(ABS_BUILD) && env -u ROS_PACKAGE_PATH -u CMAKE_PREFIX_PATH \
+	  ctest --output-on-failure --timeout 900 $(CTEST_ARGS)
+
+bench: build
+	@PFC_BUILD_DIR=$(ABS_BUILD) OUT_DIR=$(OUT_DIR)/bench bash scripts/run_benchmarks.sh
+
+demo: build
+	@PFC_BUILD_DIR=$(ABS_BUILD) OUT_DIR=$(OUT_DIR)/demo bash scripts/demo.sh
+
+rviz: build
+	@PFC_BUILD_DIR=$(ABS_BUILD) bash scripts/rviz.sh
+
+lint:
+	catkin_lint --strict -W2 .
+	clang-format --dry-run --Werror $$(git ls-files '*.cpp' '*.h')
+
+format:
+	clang-format -i $$(git ls-files '*.cpp' '*.h')
+
+clean:
+	rm -rf $(ABS_BUILD) $(OUT_DIR)

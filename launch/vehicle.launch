@@ -1,0 +1,42 @@
+<!-- One vehicle's stack in one nodelet manager: HardwareBridge (LCM link to the MuJoCo world or
+     a real driver), ForceEstimator, AdmittanceController, LinearMpc. Zero-copy between them.
+     roslaunch passive_force_control vehicle.launch mav_name:=firefly1 role:=slave -->
+<launch>
+  <arg name="mav_name" default="firefly1"/>
+  <arg name="role" default="slave" doc="master (admittance off, tracks its trajectory) or slave"/>
+  <arg name="vehicle_config" default="$(find passive_force_control)/config/firefly.yaml"/>
+  <arg name="with_bridge" default="true" doc="false on a real vehicle whose driver publishes odometry/rotor_speeds"/>
+  <arg name="with_estimator" default="true"/>
+  <arg name="with_admittance" default="true"/>
+  <arg name="with_mpc" default="true"/>
+  <arg name="admittance_config" default="$(find passive_force_control)/config/admittance_$(arg role).yaml"/>
+  <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
+  <arg name="manager" default="$(arg mav_name)_manager"/>
+
+  <group ns="$(arg mav_name)">
+    <param name="mav_name" value="$(arg mav_name)"/>
+    <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen" required="true">
+      <param name="num_worker_threads" value="2"/>
+    </node>
+    <include if="$(arg with_bridge)" file="$(find passive_force_control)/launch/include/hardware_bridge.launch.xml">
+      <arg name="manager" value="$(arg manager)"/>
+      <arg name="mav_name" value="$(arg mav_name)"/>
+      <arg name="lcm_url" value="$(arg lcm_url)"/>
+    </include>
+    <include if="$(arg with_estimator)" file="$(find passive_force_control)/launch/include/force_estimator.launch.xml">
+      <arg name="manager" value="$(arg manager)"/>
+      <arg name="mav_name" value="$(arg mav_name)"/>
+      <arg name="vehicle_config" value="$(arg vehicle_config)"/>
+    </include>
+    <include if="$(arg with_admittance)" file="$(find passive_force_control)/launch/include/admittance.launch.xml">
+      <arg name="manager" value="$(arg manager)"/>
+      <arg name="mav_name" value="$(arg mav_name)"/>
+      <arg name="admittance_config" value="$(arg admittance_config)"/>
+    </include>
+    <include if="$(arg with_mpc)" file="$(find passive_force_control)/launch/include/linear_mpc.launch.xml">
+      <arg name="manager" value="$(arg manager)"/>
+      <arg name="mav_name" value="$(arg mav_name)"/>
+      <arg name="vehicle_config" value="$(arg vehicle_config)"/>
+    </include>
+  </group>
+</launch>

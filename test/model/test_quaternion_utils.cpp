@@ -1,0 +1,81 @@
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "passive_force_control/model/quaternion_utils.h"
+
+using namespace passive_force_control::model;
+
+namespace {
+// Angle between two rotations, insensitive to the q / -q ambiguity.
+double rotationDistance(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
+  return std::abs(std::abs(a.dot(b)) - 1.0);
+}
+
+Eigen::Quaterniond randomRotation(std::mt19937& rng) {
+  std::normal_distribution<double> n(0.0, 1.0);
+  Eigen::Quaterniond q(n(rng), n(rng), n(rng), n(rng));
+  return q.normalized();
+}
+}  // namespace
+
+TEST(QuaternionUtils, MrpRoundTripRandomRotations) {
+  std::mt19937 rng(7);
+  for (const double a : {0.0, 0.5, 1.0}) {
+    for (int i = 0; i < 10000; ++i) {
+      const Eigen::Quaterniond q = randomRotation(rng);
+      const Eigen::Quaterniond back = quaternionFromMrp(mrpFromQuaternion(q, a), a);
+      ASSERT_LT(rotationDistance(q, back), 1e-12) << "a=" << a;
+      ASSERT_NEAR(back.norm(), 1.0, 1e-12);
+    }
+  }
+}
+
+TEST(QuaternionUtils, MrpRoundTripNearZeroAndNear180) {
+  for (const double a : {0.0, 1.0}) {
+    for (const double angle : {0.0, 1e-12, 1e-6, M_PI - 1e-6, M_PI - 1e-9, M_PI}) {
+      const Eigen::Vector3d axis = Eigen::Vector3d(1, -2, 0.5).normalized();
+      const Eigen::Quaterniond q(Eigen::AngleAxisd(angle, axis));
+      const Eigen::Vector3d p = mrpFromQuaternion(q, a);
+      ASSERT_TRUE(p.allFinite());
+      const Eigen::Quaterniond back = quaternionFromMrp(p, a);
+      EXPECT_LT(rotationDistance(q, back), 1e-12) << "a=" << a << " angle=" << angle;
+    }
+  }
+}
+
+TEST(QuaternionUtils, MrpSmallAngleIsRotationVector) {
+  // With f = 2(a+1), p ~ angle * axis for small angles (eq. 21).
+  const Eigen::Vector3d r(1e-4, -2e-4, 3e-4);
+  for (const double a : {0.0, 0.3, 1.0}) {
+    EXPECT_LT((mrpFromQuaternion(quaternionFromRotationVector(r), a) - r).norm(), 1e-10);
+  }
+}
+
+TEST(QuaternionUtils, ExpLogRoundTrip) {
+  std::mt19937 rng(3);
+  for (int i = 0; i < 1000; ++i) {
+    const Eigen::Quaterniond q = randomRotation(rng);
+    EXPECT_LT(rotationDistance(q, quaternionFromRotationVector(rotationVectorFromQuaternion(q))),
+              1e-12);
+  }
+}
+
+TEST(QuaternionUtils, IntegrateBodyRateIsBodyFrame) {
+  // Yaw by 90 deg, then a body roll rate: the body x axis now points along world y.
+  const Eigen::Quaterniond q = quaternionFromRollPitchYaw(0, 0, M_PI / 2);
+  const Eigen::Quaterniond q1 = integrateBodyRate(q, Eigen::Vector3d(M_PI / 2, 0, 0), 1.0);
+  const Eigen::Vector3d body_y_in_world = q1 * Eigen::Vector3d::UnitY();
+  EXPECT_LT((body_y_in_world - Eigen::Vector3d::UnitZ()).norm(), 1e-12);
+}
+
+TEST(QuaternionUtils, EulerRoundTripAndWrap) {
+  const Eigen::Quaterniond q = quaternionFromRollPitchYaw(0.2, -0.3, 2.5);
+  const Eigen::Vector3d rpy = rollPitchYawFromQuaternion(q);
+  EXPECT_NEAR(rpy.x(), 0.2, 1e-12);
+  EXPECT_NEAR(rpy.y(), -0.3, 1e-12);
+  EXPECT_NEAR(rpy.z(), 2.5, 1e-12);
+  EXPECT_NEAR(wrapAngle(3 * M_PI), M_PI, 1e-12);
+  EXPECT_NEAR(wrapAngle(-M_PI), M_PI, 1e-12);
+  EXPECT_NEAR(wrapAngle(0.5 - 4 * M_PI), 0.5, 1e-12);
+}
