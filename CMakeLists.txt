@@ -5,33 +5,34 @@ set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
 set(CMAKE_POSITION_INDEPENDENT_CODE ON)
 if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  #catkin_lint: ignore_once global_var_collision
   set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
 endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
-set(PFC_CATKIN_COMPONENTS
-  roscpp nodelet pluginlib message_generation std_msgs std_srvs geometry_msgs
-  nav_msgs sensor_msgs trajectory_msgs visualization_msgs diagnostic_msgs diagnostic_updater
-  rosgraph_msgs tf2 tf2_ros tf2_eigen tf2_geometry_msgs)
-find_package(catkin REQUIRED COMPONENTS ${PFC_CATKIN_COMPONENTS})
+find_package(catkin REQUIRED COMPONENTS
+  diagnostic_msgs diagnostic_updater geometry_msgs message_generation nav_msgs nodelet pluginlib
+  roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2 tf2_eigen tf2_geometry_msgs tf2_ros
+  trajectory_msgs visualization_msgs)
 find_package(Eigen3 REQUIRED)
 find_package(yaml-cpp REQUIRED)
 
 # Every .msg in msg/ is generated; components add their own files there.
 add_message_files(DIRECTORY msg)
-generate_messages(DEPENDENCIES std_msgs geometry_msgs)
+generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES pfc_model
-  CATKIN_DEPENDS roscpp nodelet pluginlib message_runtime std_msgs std_srvs geometry_msgs
-                 nav_msgs sensor_msgs trajectory_msgs visualization_msgs diagnostic_msgs
-                 diagnostic_updater rosgraph_msgs tf2 tf2_ros tf2_eigen tf2_geometry_msgs
+  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs nodelet
+                 pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2 tf2_eigen
+                 tf2_geometry_msgs tf2_ros trajectory_msgs visualization_msgs
   DEPENDS EIGEN3)
 
 include_directories(include ${catkin_INCLUDE_DIRS} ${EIGEN3_INCLUDE_DIRS})
 
 # --- helpers shared by the components ---------------------------------------------------------
+#catkin_lint: ignore_once global_var_collision
 set(PFC_BENCHMARKS "" CACHE INTERNAL "benchmark binaries run by make bench")
 if(CATKIN_ENABLE_TESTING)
   find_package(rostest REQUIRED)
@@ -78,12 +79,11 @@ endfunction()
 
 # --- vehicle model library (no ROS) -----------------------------------------------------------
 add_library(pfc_model
-  src/model/parameter_reader.cpp
-  src/model/firefly_parameters.cpp
-  src/model/rotor_allocation.cpp
   src/model/firefly_dynamics.cpp
-  src/model/quaternion_utils.cpp)
-target_include_directories(pfc_model PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+  src/model/firefly_parameters.cpp
+  src/model/parameter_reader.cpp
+  src/model/quaternion_utils.cpp
+  src/model/rotor_allocation.cpp)
 target_link_libraries(pfc_model PUBLIC yaml-cpp)
 
 pfc_add_gtest(test_model
@@ -94,6 +94,7 @@ pfc_add_benchmark(bench_model SOURCES benchmarks/bench_model.cpp LIBRARIES pfc_m
 
 # --- components, one file each (estimation, world, controllers) ------------------------------
 # PFC_COMPONENTS selects which to build (all by default); each is cmake/<name>.cmake.
+#catkin_lint: ignore_once global_var_collision
 set(PFC_COMPONENTS "estimation;sim;bridge;mpc;admittance;scenarios" CACHE STRING "components to build")
 foreach(component ${PFC_COMPONENTS})
   include(${PROJECT_SOURCE_DIR}/cmake/${component}.cmake OPTIONAL)
@@ -105,5 +106,5 @@ install(TARGETS pfc_model
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/ DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
-install(DIRECTORY config launch sim rviz DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch rviz sim DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(FILES nodelets.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})

@@ -57,7 +57,8 @@ rviz: build
 	@PFC_BUILD_DIR=$(ABS_BUILD) bash scripts/rviz.sh
 
 lint:
-	catkin_lint --strict -W2 .
+	@mkdir -p $(ABS_BUILD)/lint && ln -sfn $(CURDIR) $(ABS_BUILD)/lint/passive_force_control
+	catkin_lint --strict -W2 $(ABS_BUILD)/lint/passive_force_control
 	clang-format --dry-run --Werror $$(git ls-files '*.cpp' '*.h')
 
 format:

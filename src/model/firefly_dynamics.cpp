@@ -31,8 +31,7 @@ StateDerivative FireflyDynamics::derivative(const RigidBodyState& s, const Rotor
                           Eigen::Vector3d(0.0, 0.0, params_.gravity);  // eq. 3
   const Eigen::Vector3d& w = s.angular_velocity;
   const Eigen::Vector3d torque = Eigen::Vector3d(u[0], u[1], u[2] + ext.yaw_torque) -
-                                 w.cross(params_.inertia.cwiseProduct(w)) -
-                                 gyroscopicTorque(w, n);
+                                 w.cross(params_.inertia.cwiseProduct(w)) - gyroscopicTorque(w, n);
   d.angular_acceleration = inertia_inverse_.cwiseProduct(torque);  // eq. 5
   return d;
 }

@@ -9,9 +9,9 @@ RotorAllocation::RotorAllocation(const FireflyParameters& p) : max_speed_(p.max_
   for (int i = 0; i < kRotorCount; ++i) {
     const double x = std::cos(p.rotor_angles[i]);  // rotor position / l
     const double y = std::sin(p.rotor_angles[i]);
-    geometry_(0, i) = y;                         // roll torque of thrust at (x, y)
-    geometry_(1, i) = -x;                        // pitch torque
-    geometry_(2, i) = -p.rotor_directions[i];    // drag reaction opposes the spin
+    geometry_(0, i) = y;                       // roll torque of thrust at (x, y)
+    geometry_(1, i) = -x;                      // pitch torque
+    geometry_(2, i) = -p.rotor_directions[i];  // drag reaction opposes the spin
     geometry_(3, i) = 1.0;
   }
   const Eigen::Vector4d k(p.arm_length * p.thrust_constant, p.arm_length * p.thrust_constant,

@@ -6,7 +6,9 @@
 using namespace passive_force_control::model;
 
 namespace {
-RotorVector hover(const FireflyParameters& p) { return RotorVector::Constant(p.hoverRotorSpeed()); }
+RotorVector hover(const FireflyParameters& p) {
+  return RotorVector::Constant(p.hoverRotorSpeed());
+}
 }  // namespace
 
 TEST(FireflyDynamics, HoverHasZeroAcceleration) {

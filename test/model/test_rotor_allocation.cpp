@@ -25,7 +25,8 @@ TEST(RotorAllocation, RowsEqualRotorGeometry) {
     const Eigen::Vector3d torque = r.cross(Eigen::Vector3d(0, 0, 1.0));
     EXPECT_NEAR(alloc.allocation()(0, i) / p.thrust_constant, torque.x(), 1e-12);
     EXPECT_NEAR(alloc.allocation()(1, i) / p.thrust_constant, torque.y(), 1e-12);
-    EXPECT_NEAR(alloc.allocation()(2, i), -p.rotor_directions[i] * p.moment_constant * p.thrust_constant, 1e-18);
+    EXPECT_NEAR(alloc.allocation()(2, i),
+                -p.rotor_directions[i] * p.moment_constant * p.thrust_constant, 1e-18);
   }
 }
 

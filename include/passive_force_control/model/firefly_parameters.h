@@ -22,13 +22,13 @@ struct FireflyParameters {
   RotorVector rotor_angles;
   /// Spin direction about +z_B: +1 counter-clockwise seen from above, -1 clockwise.
   RotorVector rotor_directions;
-  double thrust_constant = 8.54858e-6;  // k_n [N/(rad/s)^2]
-  double moment_constant = 0.016;       // k_m [m]: yaw moment = k_m * thrust
-  double motor_time_constant = 0.025;   // s
-  double max_rotor_speed = 838.0;       // rad/s
-  double rotor_inertia = 4.3e-6;        // J_r [kg m^2]
-  double drag_coefficient = 8.06428e-5;      // k_drag [N s/(m rad)], eq. 4
-  double gravity = 9.81;                // m/s^2
+  double thrust_constant = 8.54858e-6;   // k_n [N/(rad/s)^2]
+  double moment_constant = 0.016;        // k_m [m]: yaw moment = k_m * thrust
+  double motor_time_constant = 0.025;    // s
+  double max_rotor_speed = 838.0;        // rad/s
+  double rotor_inertia = 4.3e-6;         // J_r [kg m^2]
+  double drag_coefficient = 8.06428e-5;  // k_drag [N s/(m rad)], eq. 4
+  double gravity = 9.81;                 // m/s^2
 
   FireflyParameters();
 
