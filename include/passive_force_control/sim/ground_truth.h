@@ -1,0 +1,91 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "passive_force_control/model/firefly_parameters.h"
+#include "passive_force_control/model/rigid_body_state.h"
+
+namespace passive_force_control::sim {
+
+/// What the autopilot is doing with one vehicle.
+enum class AutopilotMode {
+  kNormal,           // following the latest command
+  kFailsafeHold,     // command stream lost: level attitude, hover thrust, vertical speed ~ 0
+  kFailsafeDescend,  // still lost after the hold time: level attitude, slow descent
+};
+
+const char* toString(AutopilotMode mode);
+
+/// True state of one vehicle (body origin = centre of mass) and the true external wrench on it.
+struct VehicleTruth {
+  std::string name;
+  model::RigidBodyState state;
+  /// Every force on the vehicle that is not its own rotors or gravity: contacts, wires
+  /// (constraint forces of its free joint), passive forces and wind. Force in the world frame,
+  /// yaw torque about z_B (the convention of the estimator).
+  model::ExternalWrench external_wrench;
+  /// The full external torque about the centre of mass, body frame [N m].
+  Eigen::Vector3d external_torque_body = Eigen::Vector3d::Zero();
+  model::RotorVector rotor_speeds = model::RotorVector::Zero();           // rad/s, true
+  model::RotorVector rotor_speed_setpoints = model::RotorVector::Zero();  // from the mixer
+  AutopilotMode mode = AutopilotMode::kNormal;
+};
+
+/// The transported object, when the scene has one (a body named by WorldConfig::payload_body).
+struct PayloadTruth {
+  bool present = false;
+  std::string name;
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();  // world, body origin
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();          // world
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();  // body
+};
+
+/// A wire: a spatial tendon with an upper length limit (slack below it).
+struct WireTruth {
+  std::string name;
+  double tension = 0.0;     // N, >= 0, the force of the tendon's length-limit constraint
+  double length = 0.0;      // m, current end-to-end length along its path
+  double max_length = 0.0;  // m, the limit (rest length of the taut wire)
+};
+
+/// Everything the world knows that the flight code does not.
+struct GroundTruth {
+  double time = 0.0;                   // s, world time the values refer to
+  std::uint64_t step = 0;              // control step k (0 before the first stepControlPeriod)
+  std::vector<VehicleTruth> vehicles;  // in the order of MujocoWorld::vehicleNames()
+  PayloadTruth payload;
+  std::vector<WireTruth> wires;  // in the order of the scene's wire tendons
+};
+
+/// Output of an estimator stand-in (mocap or visual-inertial), at 100 Hz.
+struct StateEstimate {
+  double stamp = 0.0;  // s, the time the estimate describes (world time minus latency)
+  Eigen::Vector3d position = Eigen::Vector3d::Zero();               // world
+  Eigen::Vector3d velocity = Eigen::Vector3d::Zero();               // world
+  Eigen::Quaterniond orientation = Eigen::Quaterniond::Identity();  // body -> world
+  Eigen::Vector3d angular_velocity = Eigen::Vector3d::Zero();       // body
+};
+
+/// Noisy rotor-speed readings as the autopilot reports them.
+struct RotorSpeedMeasurement {
+  double stamp = 0.0;                                      // s
+  model::RotorVector speeds = model::RotorVector::Zero();  // rad/s, magnitudes, >= 0
+};
+
+/// Bad-input and health counters (monotonic).
+struct WorldCounters {
+  std::uint64_t physics_steps = 0;
+  std::uint64_t control_steps = 0;
+  std::uint64_t accepted_commands = 0;
+  std::uint64_t clamped_commands = 0;
+  std::uint64_t rejected_commands = 0;
+  std::uint64_t failsafe_activations = 0;  // transitions kNormal -> kFailsafeHold
+  std::uint64_t mujoco_warnings = 0;       // MuJoCo's own warnings in this world's mjData
+};
+
+}  // namespace passive_force_control::sim

@@ -1,0 +1,133 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "passive_force_control/model/firefly_parameters.h"
+#include "passive_force_control/model/parameter_reader.h"
+
+namespace passive_force_control::sim {
+
+/// Estimator stand-in that replaces the real vehicle's state estimation.
+enum class EstimatorType {
+  kMocap,  // motion capture: mm-level noise, ~0 latency, no drift
+  kVi,     // visual-inertial: cm-level noise, ~15 ms latency, slow drift
+};
+
+struct EstimatorConfig {
+  EstimatorType type = EstimatorType::kMocap;
+  double position_noise = 0.001;  // m, standard deviation per axis
+  double velocity_noise = 0.005;  // m/s
+  double attitude_noise = 0.002;  // rad, small rotation vector per axis
+  double rate_noise = 0.005;      // rad/s
+  double latency = 0.0;           // s, rounded to physics steps
+  double position_drift = 0.0;    // m/sqrt(s), random walk of the position offset
+  double yaw_drift = 0.0;         // rad/sqrt(s), random walk of the yaw offset
+
+  /// The defaults of DESIGN.md for each type.
+  static EstimatorConfig defaults(EstimatorType type);
+  /// Reads `type` and optional overrides of each field; keys named in errors.
+  static EstimatorConfig fromYaml(const ParameterReader& reader);
+};
+
+/// Perturbation of the true vehicle against config/firefly.yaml (what the flight code
+/// believes): truth = nominal * (1 + fraction).
+struct ModelMismatch {
+  double mass = 0.0;
+  double inertia = 0.0;
+  double thrust_constant = 0.0;
+};
+
+/// The autopilot as on the real Firefly: attitude loop + mixer at the physics rate (1 kHz).
+struct AutopilotConfig {
+  double attitude_frequency = 25.0;     // rad/s, natural frequency of the roll/pitch loop
+  double attitude_damping = 0.8;        // damping ratio of the roll/pitch loop
+  double yaw_rate_gain = 12.0;          // 1/s, yaw-rate loop
+  double max_tilt = 0.6;                // rad, roll/pitch commands are clamped to +-max_tilt
+  double max_yaw_rate = 3.0;            // rad/s
+  double failsafe_timeout = 0.05;       // s without a command -> failsafe
+  double failsafe_hold_time = 2.0;      // s of level hover before descending
+  double failsafe_descent_rate = 0.3;   // m/s
+  double failsafe_vertical_gain = 3.0;  // 1/s, vertical speed loop of the failsafe
+
+  static AutopilotConfig fromYaml(const ParameterReader& reader);
+  void validate() const;  // ParameterError naming the key
+};
+
+/// A piecewise-linear function of time: value(t) interpolates the keyframes, holds the first
+/// value before the first and the last value after the last keyframe; `period` > 0 repeats it.
+struct Profile {
+  std::vector<double> times;            // s, strictly increasing
+  std::vector<Eigen::Vector3d> values;  // same size as times
+  double period = 0.0;
+
+  Eigen::Vector3d valueAt(double t) const;
+  static Profile fromYaml(const ParameterReader& reader);  // keys: times, values, period
+};
+
+/// Something in the scene that moves by script.
+enum class ActorKind {
+  kMocapBody,   // a mocap body (hand, wall) whose position follows `profile` (world, m)
+  kWireLength,  // a wire tendon whose length limit follows `profile.x()` (m)
+  kWind,        // a force on a vehicle, world frame N: profile + seeded gusts (`gust_noise`)
+};
+
+struct ActorConfig {
+  ActorKind kind = ActorKind::kMocapBody;
+  std::string target;  // mocap body name, tendon name, or vehicle name (wind)
+  Profile profile;
+  double gust_noise = 0.0;          // N, standard deviation of the wind's gust (kWind)
+  double gust_time_constant = 0.5;  // s, first-order coloured noise of the gust
+
+  static ActorConfig fromYaml(const ParameterReader& reader);
+};
+
+/// A vehicle of the scene: the MJCF body with this name carries a free joint.
+struct VehicleConfig {
+  std::string name;
+  bool override_pose = false;  // when true, start at initial_position / initial_yaw
+  Eigen::Vector3d initial_position = Eigen::Vector3d::Zero();
+  double initial_yaw = 0.0;
+  /// Rotors spin at hover speed at t = 0 and the held command is hover (else at rest).
+  bool airborne = true;
+};
+
+/// Overrides of scene quantities a user varies without editing MJCF.
+struct WireOverride {
+  std::string name;   // tendon
+  double length = 0;  // m, new upper length limit
+};
+struct BodyMassOverride {
+  std::string name;  // body; its inertia is scaled with the mass
+  double mass = 0;   // kg
+};
+
+struct WorldConfig {
+  std::string scene_file;               // MJCF path (absolute, or resolved by fromYamlFile)
+  std::string firefly_parameters_file;  // config/firefly.yaml
+  std::vector<VehicleConfig> vehicles;
+  std::string payload_body;  // "" when the scene has no payload
+  ModelMismatch mismatch;
+  EstimatorConfig estimator;
+  AutopilotConfig autopilot;
+  double rotor_speed_noise = 2.0;  // rad/s, standard deviation of the readings
+  std::uint64_t seed = 1;
+  std::vector<ActorConfig> actors;
+  std::vector<WireOverride> wire_overrides;
+  std::vector<BodyMassOverride> mass_overrides;
+
+  /// Reads the `world:` mapping (or the root). Relative file paths are resolved against the
+  /// directory of the YAML file. Every missing or impossible value is a ParameterError.
+  static WorldConfig fromYaml(const ParameterReader& reader, const std::string& base_directory);
+  static WorldConfig fromYamlFile(const std::string& path);
+  void validate() const;
+};
+
+/// The inertia the world uses for a nominal diagonal inertia: the published Firefly inertia
+/// violates Ixx + Iyy >= Izz, which no rigid body can; Izz is lowered to Ixx + Iyy (flat-plate
+/// limit) and the other entries kept. A deliberate model mismatch, documented in docs/world.md.
+Eigen::Vector3d physicalInertia(const Eigen::Vector3d& nominal);
+
+}  // namespace passive_force_control::sim
