@@ -1,0 +1,19 @@
+#include "passive_force_control/estimation/odometry_measurement.h"
+
+namespace passive_force_control::estimation {
+
+OdometryMeasurement measurementFromBodyTwist(double time, const Eigen::Vector3d& position,
+                                             const Eigen::Quaterniond& orientation,
+                                             const Eigen::Vector3d& body_velocity,
+                                             const Eigen::Vector3d& body_angular_velocity) {
+  OdometryMeasurement m;
+  m.time = time;
+  m.position = position;
+  m.orientation = orientation;
+  // A zero or non-finite quaternion yields a non-finite velocity, which the checker rejects.
+  m.velocity = orientation.normalized() * body_velocity;
+  m.angular_velocity = body_angular_velocity;
+  return m;
+}
+
+}  // namespace passive_force_control::estimation
