@@ -13,3 +13,16 @@ install(TARGETS pfc_estimation
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
+if(CATKIN_ENABLE_TESTING)
+  # Synthetic flights (model library + test-side controller) shared by the gtests and rostests.
+  add_library(pfc_test_synthetic_flight STATIC
+    test/estimation/synthetic_flight.cpp
+    test/estimation/flight_evaluation.cpp)
+  target_link_libraries(pfc_test_synthetic_flight PUBLIC pfc_estimation)
+  target_include_directories(pfc_test_synthetic_flight PUBLIC test/estimation)
+endif()
+
+pfc_add_gtest(test_estimator_flights
+  SOURCES test/estimation/test_estimator_flights.cpp
+  LIBRARIES pfc_test_synthetic_flight)

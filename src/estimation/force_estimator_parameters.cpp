@@ -45,10 +45,10 @@ StateBlockValues readBlock(const ParameterReader& r, const StateBlockValues& fal
 }  // namespace
 
 ForceEstimatorParameters::ForceEstimatorParameters() {
-  // Densities tuned for the physics of the Firefly with the noise of DESIGN.md (see
-  // docs/estimator.md): velocity absorbs thrust noise (1 % rotor speed) and motor lag,
-  // omega the torque noise; force and torque random walks set the bandwidth (~0.1 s).
-  process_noise_density = {1e-6, 2e-3, 1e-5, 5e-3, 1200.0, 5.0};
+  // Same values as config/force_estimator.yaml, derived in docs/estimator.md from the sensor
+  // noise: v and omega carry the thrust and torque noise of 1 % rotor-speed noise; the force
+  // and torque random walks trade bandwidth (<= 0.3 s to 90 %) against noise.
+  process_noise_density = {1e-6, 1e-4, 1e-5, 1e-3, 0.5, 0.005};
   measurement_std = {0.01, 0.02, 0.0087, 0.01, 0.0, 0.0};
   initial_std = {0.05, 0.2, 0.05, 0.05, 5.0, 0.5};
 }

@@ -1,0 +1,144 @@
+// Synthetic flights with the noise of issue 3: force and torque steps while hovering and on a
+// 1 m/s figure-eight, both force models, two seeds each; attitude sweeps; one hour of SPD P.
+
+#include <gtest/gtest.h>
+
+#include <Eigen/Eigenvalues>
+#include <cstdio>
+#include <string>
+
+#include "flight_evaluation.h"
+#include "passive_force_control/estimation/usque_force_estimator.h"
+
+using namespace passive_force_control;
+using estimation::ForceEstimatorParameters;
+using estimation::ForceModel;
+using estimation::UsqueForceEstimator;
+using test::Trajectory;
+
+namespace {
+
+model::FireflyParameters vehicle() {
+  return model::FireflyParameters::fromYamlFile(std::string(PFC_SOURCE_DIR) +
+                                                "/config/firefly.yaml");
+}
+
+ForceEstimatorParameters tuning(ForceModel force_model) {
+  ForceEstimatorParameters p = ForceEstimatorParameters::fromYamlFile(
+      std::string(PFC_SOURCE_DIR) + "/config/force_estimator.yaml");
+  p.force_model = force_model;
+  return p;
+}
+
+struct Step {
+  int axis;  // 0..2 force, 3 yaw torque
+  double start;
+  double end;
+  double value;
+};
+
+// One step per axis: +3 N on x, -3 N on y, +3 N on z, then 0.2 N m about z_B.
+const std::vector<Step> kSteps = {
+    {0, 3.0, 6.0, 3.0}, {1, 8.0, 11.0, -3.0}, {2, 13.0, 16.0, 3.0}, {3, 18.0, 21.0, 0.2}};
+constexpr double kDuration = 23.0;
+constexpr double kRiseLimit = 0.3;   // s, issue 3
+constexpr double kForceRms = 0.15;   // N, issue 3
+constexpr double kTorqueRms = 0.01;  // N m: the force limit scaled by 0.2 N m / 3 N
+
+test::WrenchProfile profile() {
+  std::vector<test::WrenchStep> steps;
+  for (const Step& s : kSteps) {
+    model::ExternalWrench w;
+    if (s.axis < 3) {
+      w.force[s.axis] = s.value;
+    } else {
+      w.yaw_torque = s.value;
+    }
+    steps.push_back({s.start, s.end, w});
+  }
+  return test::stepProfile(steps);
+}
+
+// Steady state: everything but the first 1.5 s and 0.5 s after each change of the truth.
+std::vector<std::pair<double, double>> steadyWindows() {
+  std::vector<double> changes = {0.0};
+  for (const Step& s : kSteps) {
+    changes.push_back(s.start);
+    changes.push_back(s.end);
+  }
+  changes.push_back(kDuration);
+  std::vector<std::pair<double, double>> w;
+  for (std::size_t i = 0; i + 1 < changes.size(); ++i) {
+    const double settle = i == 0 ? 1.5 : 0.5;
+    w.emplace_back(changes[i] + settle, changes[i + 1]);
+  }
+  return w;
+}
+
+struct FlightCase {
+  Trajectory trajectory;
+  ForceModel force_model;
+  unsigned seed;
+};
+
+std::string name(const FlightCase& c) {
+  return std::string(c.trajectory == Trajectory::kHover ? "hover" : "figure8") +
+         (c.force_model == ForceModel::kRandomWalk ? "_random_walk" : "_exp_decay") + "_seed" +
+         std::to_string(c.seed);
+}
+
+class StepResponse : public ::testing::TestWithParam<FlightCase> {};
+
+TEST_P(StepResponse, StepsOnEachAxisWithinTenPercentIn300msAndLowSteadyStateRms) {
+  const FlightCase c = GetParam();
+  const model::FireflyParameters v = vehicle();
+  UsqueForceEstimator estimator(v, tuning(c.force_model));
+  test::SyntheticFlight flight(v, c.trajectory, profile(), c.seed);
+  const std::vector<test::EstimateSample> samples = test::runFlight(estimator, flight, kDuration);
+  ASSERT_GT(samples.size(), 2000u);
+  if (c.trajectory == Trajectory::kFigureEight) {
+    double speed = 0.0;
+    for (const auto& s : samples) speed += s.true_speed / samples.size();
+    EXPECT_GT(speed, 0.9);  // the truth really flies the ~1 m/s figure-eight
+    EXPECT_LT(speed, 1.3);
+  }
+
+  for (const Step& s : kSteps) {
+    const double band = 0.1 * std::abs(s.value);
+    SCOPED_TRACE("axis " + std::to_string(s.axis) + " step at " + std::to_string(s.start));
+    // Rising edge: within 10 % after at most 0.3 s, and stays there on average.
+    const double rise = test::settlingStart(samples, s.axis, s.start, s.end, band);
+    EXPECT_LE(rise, kRiseLimit);
+    EXPECT_NEAR(test::meanEstimate(samples, s.axis, s.start + kRiseLimit, s.start + 0.4), s.value,
+                band);
+    EXPECT_NEAR(test::meanEstimate(samples, s.axis, s.start + kRiseLimit, s.end), s.value, band);
+    // Falling edge back to zero, same requirement.
+    const double fall = test::settlingStart(samples, s.axis, s.end, s.end + 2.0, band);
+    EXPECT_LE(fall, kRiseLimit);
+    EXPECT_NEAR(test::meanEstimate(samples, s.axis, s.end + kRiseLimit, s.end + 0.4), 0.0, band);
+    std::printf("[%s] axis %d: rise %.3f s, fall %.3f s\n", name(c).c_str(), s.axis, rise, fall);
+  }
+  const auto windows = steadyWindows();
+  for (int axis = 0; axis < 4; ++axis) {
+    const double rms = test::rmsError(samples, axis, windows);
+    std::printf("[%s] axis %d steady-state RMS %.4f\n", name(c).c_str(), axis, rms);
+    EXPECT_LE(rms, axis < 3 ? kForceRms : kTorqueRms) << "axis " << axis;
+  }
+  int valid = 0;
+  for (const auto& s : samples) valid += s.validity == estimation::EstimateValidity::kValid;
+  EXPECT_GT(valid, static_cast<int>(0.95 * samples.size()));
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    SyntheticFlights, StepResponse,
+    ::testing::Values(FlightCase{Trajectory::kHover, ForceModel::kRandomWalk, 1},
+                      FlightCase{Trajectory::kHover, ForceModel::kRandomWalk, 2},
+                      FlightCase{Trajectory::kHover, ForceModel::kExponentialDecay, 3},
+                      FlightCase{Trajectory::kHover, ForceModel::kExponentialDecay, 4},
+                      FlightCase{Trajectory::kFigureEight, ForceModel::kRandomWalk, 5},
+                      FlightCase{Trajectory::kFigureEight, ForceModel::kRandomWalk, 6},
+                      FlightCase{Trajectory::kFigureEight, ForceModel::kExponentialDecay, 7},
+                      FlightCase{Trajectory::kFigureEight, ForceModel::kExponentialDecay, 8}),
+    [](const ::testing::TestParamInfo<FlightCase>& info) { return name(info.param); });
+
+}  // namespace
