@@ -1,0 +1,203 @@
+#include "passive_force_control/bridge/lcm_world_server.h"
+
+#include <chrono>
+#include <cmath>
+#include <set>
+
+#include "passive_force_control/bridge/lcm_decode.h"
+#include "passive_force_control/model/parameter_error.h"
+
+namespace passive_force_control::bridge {
+
+void WorldServerConfig::validate() const {
+  if (url.empty()) {
+    throw ParameterError("lcm_url", "must not be empty");
+  }
+  if (vehicles.empty()) {
+    throw ParameterError("vehicles", "the world needs at least one vehicle");
+  }
+  std::set<std::string> seen;
+  for (const std::string& name : vehicles) {
+    if (!isValidVehicleName(name)) {
+      throw ParameterError("vehicles", "'" + name + "' is not a vehicle name ([A-Za-z0-9_]+)");
+    }
+    if (!seen.insert(name).second) {
+      throw ParameterError("vehicles", "'" + name + "' appears twice");
+    }
+  }
+  limits.validate();
+}
+
+LcmWorldServer::LcmWorldServer(const WorldServerConfig& config) : config_(config) {
+  config_.validate();
+  lcm_ = makeLcm(config_.url);
+  for (const std::string& name : config_.vehicles) {
+    Vehicle v;
+    v.name = name;
+    v.state_channel = stateChannel(name);
+    v.rotor_channel = rotorSpeedsChannel(name);
+    vehicles_.push_back(std::move(v));
+  }
+  // One subscription for every "<name>/command": commands from unknown names are counted.
+  lcm_->subscribe(kAnyCommandChannel, &LcmWorldServer::onCommandPacket, this);
+}
+
+LcmWorldServer::~LcmWorldServer() = default;
+
+int LcmWorldServer::vehicleIndex(const std::string& name) const {
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    if (vehicles_[i].name == name) {
+      return static_cast<int>(i);
+    }
+  }
+  return -1;
+}
+
+void LcmWorldServer::openStep(int64_t k) {
+  open_step_ = k;
+  for (Vehicle& v : vehicles_) {
+    v.answered = false;
+  }
+}
+
+void LcmWorldServer::publishState(int vehicle, pfc_lcm::vehicle_state_t state) {
+  Vehicle& v = vehicles_.at(vehicle);
+  state.seq = v.state_seq++;
+  lcm_->publish(v.state_channel, &state);
+}
+
+void LcmWorldServer::publishRotorSpeeds(int vehicle, pfc_lcm::rotor_speeds_t speeds) {
+  Vehicle& v = vehicles_.at(vehicle);
+  speeds.seq = v.rotor_seq++;
+  speeds.count = static_cast<int32_t>(speeds.speeds.size());
+  lcm_->publish(v.rotor_channel, &speeds);
+}
+
+void LcmWorldServer::publishGroundTruth(pfc_lcm::ground_truth_t truth) {
+  truth.seq = truth_seq_++;
+  truth.vehicle_count = static_cast<int32_t>(truth.vehicles.size());
+  truth.wire_count = static_cast<int32_t>(truth.wire_tensions.size());
+  lcm_->publish(kGroundTruthChannel, &truth);
+}
+
+void LcmWorldServer::publishWorldStatus(pfc_lcm::world_status_t status) {
+  status.seq = status_seq_++;
+  lcm_->publish(kWorldStatusChannel, &status);
+}
+
+bool LcmWorldServer::allAnswered() const {
+  for (const Vehicle& v : vehicles_) {
+    if (!v.answered) {
+      return false;
+    }
+  }
+  return true;
+}
+
+LockstepResult LcmWorldServer::waitForAllCommands(double timeout_s) {
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + std::chrono::duration<double>(timeout_s);
+  LockstepResult result;
+  while (!allAnswered()) {
+    const double left = std::chrono::duration<double>(deadline - Clock::now()).count();
+    if (left <= 0.0) {
+      break;
+    }
+    handleWithTimeout(*lcm_, left);
+  }
+  // Take whatever is already queued too, so the next step does not start with old packets.
+  pollCommands(0.0);
+  result.complete = allAnswered();
+  for (Vehicle& v : vehicles_) {
+    if (!v.answered) {
+      result.missing.push_back(v.name);
+      ++v.counters.lockstep_timeouts;
+    }
+  }
+  return result;
+}
+
+void LcmWorldServer::pollCommands(double timeout_s) {
+  if (handleWithTimeout(*lcm_, timeout_s) != PollResult::kHandled) {
+    return;
+  }
+  while (handleWithTimeout(*lcm_, 0.0) == PollResult::kHandled) {
+  }
+}
+
+std::optional<ReceivedCommand> LcmWorldServer::takeCommand(int vehicle) {
+  Vehicle& v = vehicles_.at(vehicle);
+  std::optional<ReceivedCommand> command = v.pending;
+  v.pending.reset();
+  return command;
+}
+
+void LcmWorldServer::problem(const std::string& what) {
+  last_problem_ = what;
+  ++problem_count_;
+}
+
+void LcmWorldServer::onCommandPacket(const lcm::ReceiveBuffer* rbuf, const std::string& channel) {
+  const std::optional<std::string> name = vehicleFromCommandChannel(channel);
+  const int index = name ? vehicleIndex(*name) : -1;
+  if (index < 0) {
+    ++unknown_vehicle_;
+    last_unknown_ = channel;
+    problem(channel + ": no vehicle of that name in this world, ignored");
+    return;
+  }
+  Vehicle& v = vehicles_[index];
+  const DecodeStatus decoded = decodeAttitudeThrust(rbuf->data, rbuf->data_size, &command_msg_);
+  if (decoded != DecodeStatus::kOk) {
+    ++v.counters.malformed;
+    problem(channel + ": " + toString(decoded) + " (" + std::to_string(rbuf->data_size) +
+            " bytes), dropped");
+    return;
+  }
+  const pfc_lcm::attitude_thrust_t& msg = command_msg_;
+  const SequenceResult seq = v.command_seq.observe(msg.seq);
+  v.counters.sequence_gaps = v.command_seq.gaps();
+  v.counters.sequence_missed = v.command_seq.missedTotal();
+  if (seq == SequenceResult::kRepeated) {
+    ++v.counters.out_of_order;
+    problem(channel + ": seq " + std::to_string(msg.seq) + " repeated or reordered, dropped");
+    return;
+  }
+  const std::string step_text =
+      " step " + std::to_string(msg.step) + " (open step " + std::to_string(open_step_) + ")";
+  if (msg.step > open_step_) {
+    ++v.counters.future;
+    problem(channel + step_text + ": command for a step not opened yet, dropped");
+    return;
+  }
+  const bool late = config_.lockstep ? msg.step < open_step_ : msg.step <= v.last_accepted_step;
+  if (late) {
+    ++v.counters.late;
+    problem(channel + step_text + ": late command, dropped");
+    return;
+  }
+  if (config_.lockstep && v.answered) {
+    ++v.counters.duplicate;
+    problem(channel + step_text + ": second answer to the step, the first one counts");
+    return;
+  }
+  v.answered = true;
+  v.last_accepted_step = msg.step;
+  AttitudeThrustValues values{msg.roll, msg.pitch, msg.yaw_rate, msg.thrust};
+  const CommandCheck check = sanitizeCommand(config_.limits, &values);
+  if (check == CommandCheck::kRejectedNonFinite || !std::isfinite(msg.stamp)) {
+    // Answered, but nothing to fly: the autopilot keeps its failsafe behaviour.
+    ++v.counters.rejected;
+    v.pending.reset();
+    problem(channel + step_text + ": non-finite command, rejected");
+    return;
+  }
+  if (check == CommandCheck::kClamped) {
+    ++v.counters.clamped;
+    problem(channel + step_text + ": command beyond the limits, clamped");
+  }
+  ++v.counters.commands;
+  v.pending = ReceivedCommand{msg.step, msg.stamp, values};
+}
+
+}  // namespace passive_force_control::bridge
