@@ -1,0 +1,39 @@
+# Component "mpc": linear MPC position and attitude controller (Kamel et al. style).
+#  - pfc_linear_mpc: core library without ROS (model, condensed QP, qpOASES and ProxQP adapters,
+#    disturbance observer, references).
+#  - pfc_linear_mpc_nodelet: passive_force_control::LinearMpcNodelet.
+# Solvers come from PyPI wheels installed by scripts/deps.d/qp_solver.sh into .deps/prefix,
+# which the Makefile puts on CMAKE_PREFIX_PATH (also searched here directly for plain catkin).
+set(PFC_MPC_PREFIX_HINTS ${PROJECT_SOURCE_DIR}/.deps/prefix ${PROJECT_SOURCE_DIR}/.deps/pip/cmeel.prefix)
+find_package(qpOASES 3.2 CONFIG QUIET HINTS ${PFC_MPC_PREFIX_HINTS})
+find_path(PROXSUITE_INCLUDE_DIR proxsuite/proxqp/dense/dense.hpp
+  HINTS ${PFC_MPC_PREFIX_HINTS} PATH_SUFFIXES include)
+if(NOT qpOASES_FOUND OR NOT PROXSUITE_INCLUDE_DIR)
+  message(FATAL_ERROR "mpc: qpOASES and/or ProxQP not found; run `make deps` "
+                      "(scripts/deps.d/qp_solver.sh installs them into .deps/)")
+endif()
+
+add_library(pfc_qpoases SHARED IMPORTED)
+set_target_properties(pfc_qpoases PROPERTIES
+  IMPORTED_LOCATION ${qpOASES_LIBRARY}
+  INTERFACE_INCLUDE_DIRECTORIES ${qpOASES_INCLUDE_DIR})
+
+add_library(pfc_linear_mpc
+  src/control/linear_mpc_parameters.cpp
+  src/control/linear_mpc_model.cpp
+  src/control/linear_mpc_reference.cpp
+  src/control/linear_mpc_disturbance_observer.cpp
+  src/control/linear_mpc_qpoases_solver.cpp
+  src/control/linear_mpc_proxqp_solver.cpp
+  src/control/linear_mpc.cpp)
+target_include_directories(pfc_linear_mpc PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+# ProxQP is header-only; its include dir is private to keep its headers out of ours.
+target_include_directories(pfc_linear_mpc SYSTEM PRIVATE ${PROXSUITE_INCLUDE_DIR})
+target_link_libraries(pfc_linear_mpc PUBLIC pfc_model PRIVATE pfc_qpoases)
+# The full path of libqpOASES.so outside the system dirs puts .deps/prefix/lib on the RPATH.
+set_target_properties(pfc_linear_mpc PROPERTIES BUILD_RPATH ${qpOASES_LIBRARY_DIR}
+  INSTALL_RPATH ${qpOASES_LIBRARY_DIR})
+
+pfc_add_gtest(test_linear_mpc
+  SOURCES test/mpc/test_linear_mpc.cpp test/mpc/test_linear_mpc_parameters.cpp
+  LIBRARIES pfc_linear_mpc)
