@@ -18,11 +18,13 @@ struct TransportSceneSpec {
 };
 
 /// MJCF text of the scene; vehicles are `firefly1`..`fireflyN`, wires `wire1`..`wireN`, the
-/// payload `payload`. `models_directory` is where firefly.xml and common.xml live (the text
-/// includes them by absolute path). Throws std::invalid_argument on impossible specs.
-std::string transportSceneXml(const TransportSceneSpec& spec, const std::string& models_directory);
+/// payload `payload`. `include_directory` is where firefly.xml and common.xml live, RELATIVE to
+/// the directory the text will be written to (MuJoCo 2.2 resolves includes relative to the
+/// main file and ignores absolute paths). Throws std::invalid_argument on impossible specs.
+std::string transportSceneXml(const TransportSceneSpec& spec, const std::string& include_directory);
 
-/// Writes the text to `path` (for mj_loadXML and the render tool).
+/// Writes the text to `path` (for mj_loadXML and the render tool), with the include path from
+/// `path`'s directory to `models_directory` (e.g. sim/models).
 void writeTransportScene(const TransportSceneSpec& spec, const std::string& models_directory,
                          const std::string& path);
 

@@ -1,0 +1,47 @@
+#pragma once
+
+#include "passive_force_control/model/firefly_parameters.h"
+#include "passive_force_control/model/rigid_body_state.h"
+#include "passive_force_control/model/rotor_allocation.h"
+#include "passive_force_control/sim/ground_truth.h"
+#include "passive_force_control/sim/vehicle_command.h"
+#include "passive_force_control/sim/world_config.h"
+
+namespace passive_force_control::sim {
+
+/// The Firefly's low-level autopilot: attitude loop and mixer at 1 kHz, fed by its own
+/// (here: perfect) IMU attitude, with the nominal vehicle model it was tuned for, and the
+/// failsafe of a real autopilot when the command stream stops.
+class Autopilot {
+ public:
+  Autopilot(const model::FireflyParameters& nominal, const AutopilotConfig& config);
+
+  /// Limits a finite command to the envelope (tilt, yaw rate, 0..max thrust); returns true if
+  /// it changed anything. The caller rejects non-finite commands before.
+  bool clampToEnvelope(AttitudeThrustCommand& command) const;
+
+  /// A (valid, clamped) command computed for world time `stamp`; ends a failsafe.
+  void setCommand(const AttitudeThrustCommand& command, double stamp);
+  /// Hover: level attitude at the nominal hover thrust, as of `stamp`.
+  void setHover(double stamp);
+
+  /// One 1 kHz update at world time `time`: rotor speed set points for the true `state`.
+  /// Returns true when this update entered the failsafe.
+  bool update(double time, const model::RigidBodyState& state);
+
+  const model::RotorVector& rotorSpeedSetpoints() const { return setpoints_; }
+  AutopilotMode mode() const { return mode_; }
+  double lastCommandStamp() const { return last_stamp_; }
+
+ private:
+  model::FireflyParameters nominal_;
+  model::RotorAllocation allocation_;
+  AutopilotConfig config_;
+  AttitudeThrustCommand command_;
+  double last_stamp_ = 0.0;
+  double failsafe_start_ = 0.0;
+  AutopilotMode mode_ = AutopilotMode::kNormal;
+  model::RotorVector setpoints_ = model::RotorVector::Zero();
+};
+
+}  // namespace passive_force_control::sim

@@ -1,0 +1,42 @@
+#pragma once
+
+#include <vector>
+
+#include "passive_force_control/model/rigid_body_state.h"
+#include "passive_force_control/sim/ground_truth.h"
+#include "passive_force_control/sim/noise_source.h"
+#include "passive_force_control/sim/world_config.h"
+
+namespace passive_force_control::sim {
+
+/// Stands in for the vehicle's state estimation (motion capture or visual-inertial odometry):
+/// the true state `latency` ago, with white noise on every component and, for VI, a slowly
+/// drifting position and yaw offset (random walks).
+class EstimatorStandIn {
+ public:
+  EstimatorStandIn(const EstimatorConfig& config, double physics_period, NoiseSource noise);
+
+  /// Clears the history: the state at `time` is what it was since forever.
+  void reset(const model::RigidBodyState& truth, double time);
+  /// Called once per physics step with the state after it.
+  void record(const model::RigidBodyState& truth, double time);
+  /// Draws this control step's noise (advancing the drift by `dt`) and forms the estimate.
+  void sample(double dt);
+
+  const StateEstimate& estimate() const { return estimate_; }
+
+ private:
+  struct Sample {
+    model::RigidBodyState state;
+    double time = 0.0;
+  };
+  EstimatorConfig config_;
+  NoiseSource noise_;
+  std::vector<Sample> history_;  // ring buffer, latency / physics period + 1 entries
+  std::size_t newest_ = 0;
+  Eigen::Vector3d position_offset_ = Eigen::Vector3d::Zero();
+  double yaw_offset_ = 0.0;
+  StateEstimate estimate_;
+};
+
+}  // namespace passive_force_control::sim

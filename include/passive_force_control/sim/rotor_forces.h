@@ -1,0 +1,49 @@
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+
+#include "passive_force_control/model/firefly_parameters.h"
+
+namespace passive_force_control::sim {
+
+/// A force and a torque about the centre of mass, both in the body frame.
+struct BodyWrench {
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();
+  Eigen::Vector3d torque = Eigen::Vector3d::Zero();
+};
+
+/// What the six spinning rotors do to the airframe, rotor by rotor (the world's own
+/// implementation, independent of model::FireflyDynamics, which the cross-check test compares
+/// it with): thrust k_n n^2 along z_B at each rotor position, the drag moment -dir k_m T about
+/// z_B, the gyroscopic torque -omega x h of the rotors' angular momentum, and rotor drag
+/// opposing the horizontal body velocity (eq. 4).
+class RotorForces {
+ public:
+  explicit RotorForces(const model::FireflyParameters& params);
+
+  BodyWrench wrench(const Eigen::Vector3d& velocity_body, const Eigen::Vector3d& angular_velocity,
+                    const model::RotorVector& rotor_speeds) const;
+
+  const Eigen::Vector3d& rotorPosition(int i) const { return positions_[i]; }
+
+ private:
+  model::FireflyParameters params_;
+  std::array<Eigen::Vector3d, model::kRotorCount> positions_;
+};
+
+/// First-order motors with speed limits: n' = (n_set - n) / tau, integrated exactly per step.
+class FirstOrderMotors {
+ public:
+  FirstOrderMotors(double time_constant, double max_speed, double dt);
+  void reset(const model::RotorVector& speeds) { speeds_ = speeds; }
+  const model::RotorVector& step(const model::RotorVector& setpoints);
+  const model::RotorVector& speeds() const { return speeds_; }
+
+ private:
+  double alpha_;
+  double max_speed_;
+  model::RotorVector speeds_ = model::RotorVector::Zero();
+};
+
+}  // namespace passive_force_control::sim

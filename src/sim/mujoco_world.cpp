@@ -1,0 +1,515 @@
+#include "passive_force_control/sim/mujoco_world.h"
+
+#include <mujoco/mujoco.h>
+
+#include <array>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "passive_force_control/model/quaternion_utils.h"
+#include "passive_force_control/sim/autopilot.h"
+#include "passive_force_control/sim/estimator_stand_in.h"
+#include "passive_force_control/sim/noise_source.h"
+#include "passive_force_control/sim/rotor_forces.h"
+
+namespace passive_force_control::sim {
+namespace {
+
+constexpr double kPhysicsPeriod = 0.001;
+constexpr int kStepsPerControl = 10;
+
+// Noise stream ids: one per consumer, so that adding a vehicle changes no other stream.
+constexpr std::uint64_t kEstimatorStream = 1000;
+constexpr std::uint64_t kRotorStream = 2000;
+constexpr std::uint64_t kWindStream = 3000;
+
+std::string objectName(const mjModel* m, int type, int id, const char* fallback) {
+  const char* name = mj_id2name(m, type, id);
+  return name ? std::string(name) : std::string(fallback) + std::to_string(id);
+}
+
+struct Vehicle {
+  Vehicle(const std::string& vehicle_name, const model::FireflyParameters& nominal,
+          const model::FireflyParameters& truth, const WorldConfig& config, std::uint64_t index)
+      : name(vehicle_name),
+        true_params(truth),
+        autopilot(nominal, config.autopilot),
+        forces(truth),
+        motors(truth.motor_time_constant, truth.max_rotor_speed, kPhysicsPeriod),
+        estimator(config.estimator, kPhysicsPeriod,
+                  NoiseSource(config.seed, kEstimatorStream + index)),
+        rotor_noise(config.seed, kRotorStream + index) {}
+
+  std::string name;
+  int body = -1;
+  int qpos_adr = -1;
+  int dof_adr = -1;
+  model::FireflyParameters true_params;
+  Autopilot autopilot;
+  RotorForces forces;
+  FirstOrderMotors motors;
+  EstimatorStandIn estimator;
+  NoiseSource rotor_noise;
+  RotorSpeedMeasurement rotor_measurement;
+  Eigen::Vector3d wind = Eigen::Vector3d::Zero();  // world frame, this physics step
+};
+
+struct Actor {
+  ActorConfig config;
+  int mocap = -1;    // kMocapBody
+  int tendon = -1;   // kWireLength
+  int vehicle = -1;  // kWind
+  NoiseSource gust_noise;
+  Eigen::Vector3d gust = Eigen::Vector3d::Zero();
+};
+
+}  // namespace
+
+class MujocoWorld::Impl {
+ public:
+  explicit Impl(const WorldConfig& config);
+  ~Impl() {
+    if (data_) mj_deleteData(data_);
+    if (model_) mj_deleteModel(model_);
+  }
+
+  void loadScene();
+  void setUpVehicles();
+  void applyOverrides();
+  void setUpActors();
+  void setInitialState();
+
+  model::RigidBodyState readState(const Vehicle& v) const;
+  void applyActors(double time, bool advance_gusts);
+  void physicsStep();
+  void refreshOutputs();
+  void countWarnings();
+
+  CommandResult setCommand(int vehicle, const AttitudeThrustCommand& command, double stamp);
+  void stepControlPeriod();
+  const Vehicle& vehicle(int index) const;
+
+  WorldConfig config_;
+  model::FireflyParameters nominal_;
+  mjModel* model_ = nullptr;
+  mjData* data_ = nullptr;
+  std::vector<Vehicle> vehicles_;
+  std::vector<std::string> names_;
+  std::vector<Actor> actors_;
+  std::vector<int> wire_tendons_;
+  int payload_body_ = -1;
+  GroundTruth truth_;
+  WorldCounters counters_;
+  std::uint64_t warnings_seen_ = 0;
+};
+
+MujocoWorld::Impl::Impl(const WorldConfig& config) : config_(config) {
+  installMujocoHandlers();
+  config_.validate();
+  nominal_ = model::FireflyParameters::fromYamlFile(config_.firefly_parameters_file);
+  loadScene();
+  setUpVehicles();
+  applyOverrides();
+  setUpActors();
+  setInitialState();
+}
+
+void MujocoWorld::Impl::loadScene() {
+  const std::string& path = config_.scene_file;
+  if (!std::filesystem::is_regular_file(path)) {
+    throw MujocoError("scene file '" + path + "' does not exist");
+  }
+  std::array<char, 1024> error{};
+  model_ = mj_loadXML(path.c_str(), nullptr, error.data(), static_cast<int>(error.size()));
+  if (!model_) {
+    throw MujocoError("scene '" + path + "' does not load: " + std::string(error.data()));
+  }
+  if (std::abs(model_->opt.timestep - kPhysicsPeriod) > 1e-12) {
+    throw MujocoError("scene '" + path + "': option timestep must be 0.001 (1 kHz physics)");
+  }
+  if (model_->opt.integrator != mjINT_EULER) {
+    throw MujocoError("scene '" + path +
+                      "': option integrator must be Euler (the world splits mj_step)");
+  }
+  data_ = mj_makeData(model_);
+  if (!data_) throw MujocoError("scene '" + path + "': mj_makeData failed");
+}
+
+void MujocoWorld::Impl::setUpVehicles() {
+  model::FireflyParameters truth = nominal_;
+  const ModelMismatch& f = config_.mismatch;
+  truth.body_mass *= 1.0 + f.mass;
+  truth.rotor_mass *= 1.0 + f.mass;
+  truth.inertia = physicalInertia(nominal_.inertia) * (1.0 + f.inertia);
+  truth.thrust_constant *= 1.0 + f.thrust_constant;
+
+  vehicles_.reserve(config_.vehicles.size());
+  for (std::size_t i = 0; i < config_.vehicles.size(); ++i) {
+    const std::string& name = config_.vehicles[i].name;
+    const int body = mj_name2id(model_, mjOBJ_BODY, name.c_str());
+    if (body < 0) {
+      throw MujocoError("vehicle '" + name + "': the scene '" + config_.scene_file +
+                        "' has no body of that name");
+    }
+    if (model_->body_parentid[body] != 0 || model_->body_jntnum[body] != 1 ||
+        model_->jnt_type[model_->body_jntadr[body]] != mjJNT_FREE) {
+      throw MujocoError("vehicle '" + name +
+                        "': its body must be a child of the world with exactly one free joint");
+    }
+    Vehicle& v = vehicles_.emplace_back(name, nominal_, truth, config_, i);
+    v.body = body;
+    v.qpos_adr = model_->jnt_qposadr[model_->body_jntadr[body]];
+    v.dof_adr = model_->jnt_dofadr[model_->body_jntadr[body]];
+    // Truth from config/firefly.yaml (the MJCF values are placeholders): centre of mass at
+    // the body origin, principal axes = body axes.
+    model_->body_mass[body] = truth.totalMass();
+    for (int k = 0; k < 3; ++k) {
+      model_->body_inertia[3 * body + k] = truth.inertia[k];
+      model_->body_ipos[3 * body + k] = 0.0;
+    }
+    model_->body_iquat[4 * body] = 1.0;
+    for (int k = 1; k < 4; ++k) model_->body_iquat[4 * body + k] = 0.0;
+    names_.push_back(name);
+  }
+  if (!config_.payload_body.empty()) {
+    payload_body_ = mj_name2id(model_, mjOBJ_BODY, config_.payload_body.c_str());
+    if (payload_body_ < 0) {
+      throw MujocoError("payload_body '" + config_.payload_body + "': no such body in the scene");
+    }
+  }
+  for (int t = 0; t < model_->ntendon; ++t) {
+    if (model_->tendon_limited[t]) wire_tendons_.push_back(t);
+  }
+}
+
+void MujocoWorld::Impl::applyOverrides() {
+  for (const BodyMassOverride& o : config_.mass_overrides) {
+    const int body = mj_name2id(model_, mjOBJ_BODY, o.name.c_str());
+    if (body < 0) throw MujocoError("body_masses: no body '" + o.name + "' in the scene");
+    for (const Vehicle& v : vehicles_) {
+      if (v.body == body) {
+        throw MujocoError("body_masses: '" + o.name +
+                          "' is a vehicle; its mass comes from firefly_parameters and mismatch");
+      }
+    }
+    if (!(model_->body_mass[body] > 0.0)) {
+      throw MujocoError("body_masses: body '" + o.name + "' has no mass to scale");
+    }
+    const double scale = o.mass / model_->body_mass[body];
+    model_->body_mass[body] = o.mass;
+    for (int k = 0; k < 3; ++k) model_->body_inertia[3 * body + k] *= scale;
+  }
+  for (const WireOverride& o : config_.wire_overrides) {
+    const int t = mj_name2id(model_, mjOBJ_TENDON, o.name.c_str());
+    if (t < 0 || !model_->tendon_limited[t]) {
+      throw MujocoError("wires: no wire (limited tendon) '" + o.name + "' in the scene");
+    }
+    model_->tendon_range[2 * t] = 0.0;
+    model_->tendon_range[2 * t + 1] = o.length;
+  }
+  mj_setConst(model_, data_);  // masses changed: recompute the derived constants
+}
+
+void MujocoWorld::Impl::setUpActors() {
+  for (std::size_t i = 0; i < config_.actors.size(); ++i) {
+    const ActorConfig& c = config_.actors[i];
+    Actor a{c, -1, -1, -1, NoiseSource(config_.seed, kWindStream + i), Eigen::Vector3d::Zero()};
+    const std::string key = "actors[" + std::to_string(i) + "].target '" + c.target + "'";
+    switch (c.kind) {
+      case ActorKind::kMocapBody: {
+        const int body = mj_name2id(model_, mjOBJ_BODY, c.target.c_str());
+        if (body < 0 || model_->body_mocapid[body] < 0) {
+          throw MujocoError(key + ": no mocap body of that name in the scene");
+        }
+        a.mocap = model_->body_mocapid[body];
+        break;
+      }
+      case ActorKind::kWireLength: {
+        a.tendon = mj_name2id(model_, mjOBJ_TENDON, c.target.c_str());
+        if (a.tendon < 0 || !model_->tendon_limited[a.tendon]) {
+          throw MujocoError(key + ": no wire (limited tendon) of that name in the scene");
+        }
+        break;
+      }
+      case ActorKind::kWind: {
+        for (std::size_t k = 0; k < vehicles_.size(); ++k) {
+          if (vehicles_[k].name == c.target) a.vehicle = static_cast<int>(k);
+        }
+        if (a.vehicle < 0) throw MujocoError(key + ": not a vehicle of this world");
+        break;
+      }
+    }
+    actors_.push_back(std::move(a));
+  }
+}
+
+void MujocoWorld::Impl::setInitialState() {
+  mj_resetData(model_, data_);
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    Vehicle& v = vehicles_[i];
+    const VehicleConfig& c = config_.vehicles[i];
+    if (c.override_pose) {
+      const Eigen::Quaterniond q(Eigen::AngleAxisd(c.initial_yaw, Eigen::Vector3d::UnitZ()));
+      double* qpos = data_->qpos + v.qpos_adr;
+      for (int k = 0; k < 3; ++k) qpos[k] = c.initial_position[k];
+      qpos[3] = q.w();
+      qpos[4] = q.x();
+      qpos[5] = q.y();
+      qpos[6] = q.z();
+    }
+    if (c.airborne) {
+      v.motors.reset(model::RotorVector::Constant(v.true_params.hoverRotorSpeed()));
+      v.autopilot.setHover(0.0);
+    } else {
+      v.motors.reset(model::RotorVector::Zero());
+      v.autopilot.setCommand(AttitudeThrustCommand{}, 0.0);
+    }
+  }
+  applyActors(0.0, false);
+  mj_forward(model_, data_);
+  truth_.vehicles.resize(vehicles_.size());
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    truth_.vehicles[i].name = vehicles_[i].name;
+    vehicles_[i].estimator.reset(readState(vehicles_[i]), 0.0);
+  }
+  truth_.payload.present = payload_body_ >= 0;
+  truth_.payload.name = config_.payload_body;
+  truth_.wires.resize(wire_tendons_.size());
+  for (std::size_t w = 0; w < wire_tendons_.size(); ++w) {
+    truth_.wires[w].name = objectName(model_, mjOBJ_TENDON, wire_tendons_[w], "tendon");
+  }
+  refreshOutputs();
+}
+
+model::RigidBodyState MujocoWorld::Impl::readState(const Vehicle& v) const {
+  // Free joint: qpos = [position (world), quaternion w x y z (body -> world)],
+  // qvel = [linear velocity (world), angular velocity (body)].
+  const double* qpos = data_->qpos + v.qpos_adr;
+  const double* qvel = data_->qvel + v.dof_adr;
+  model::RigidBodyState s;
+  s.position = Eigen::Vector3d(qpos[0], qpos[1], qpos[2]);
+  s.orientation = Eigen::Quaterniond(qpos[3], qpos[4], qpos[5], qpos[6]).normalized();
+  s.velocity = Eigen::Vector3d(qvel[0], qvel[1], qvel[2]);
+  s.angular_velocity = Eigen::Vector3d(qvel[3], qvel[4], qvel[5]);
+  return s;
+}
+
+void MujocoWorld::Impl::applyActors(double time, bool advance_gusts) {
+  for (Vehicle& v : vehicles_) v.wind.setZero();
+  for (Actor& a : actors_) {
+    const Eigen::Vector3d value = a.config.profile.valueAt(time);
+    switch (a.config.kind) {
+      case ActorKind::kMocapBody:
+        for (int k = 0; k < 3; ++k) data_->mocap_pos[3 * a.mocap + k] = value[k];
+        break;
+      case ActorKind::kWireLength:
+        model_->tendon_range[2 * a.tendon + 1] = value.x();
+        break;
+      case ActorKind::kWind: {
+        if (advance_gusts && a.config.gust_noise > 0.0) {
+          // Ornstein-Uhlenbeck gust: stationary standard deviation gust_noise.
+          const double tau = a.config.gust_time_constant;
+          a.gust +=
+              -a.gust * (kPhysicsPeriod / tau) +
+              a.gust_noise.gaussian3(a.config.gust_noise * std::sqrt(2.0 * kPhysicsPeriod / tau));
+        }
+        vehicles_[a.vehicle].wind += value + a.gust;
+        break;
+      }
+    }
+  }
+}
+
+void MujocoWorld::Impl::physicsStep() {
+  const double time = data_->time;
+  applyActors(time, true);
+  mj_step1(model_, data_);
+  for (Vehicle& v : vehicles_) {
+    const model::RigidBodyState s = readState(v);
+    if (v.autopilot.update(time, s)) ++counters_.failsafe_activations;
+    const model::RotorVector& n = v.motors.step(v.autopilot.rotorSpeedSetpoints());
+    const Eigen::Matrix3d r = s.orientation.toRotationMatrix();
+    const BodyWrench w = v.forces.wrench(r.transpose() * s.velocity, s.angular_velocity, n);
+    // xfrc_applied: world-frame force and torque at the body's centre of mass.
+    const Eigen::Vector3d force = r * w.force + v.wind;
+    const Eigen::Vector3d torque = r * w.torque;
+    double* xfrc = data_->xfrc_applied + 6 * v.body;
+    for (int k = 0; k < 3; ++k) {
+      xfrc[k] = force[k];
+      xfrc[3 + k] = torque[k];
+    }
+  }
+  mj_step2(model_, data_);
+  for (Vehicle& v : vehicles_) v.estimator.record(readState(v), data_->time);
+  ++counters_.physics_steps;
+}
+
+void MujocoWorld::Impl::countWarnings() {
+  std::uint64_t total = 0;
+  for (int i = 0; i < mjNWARNING; ++i)
+    total += static_cast<std::uint64_t>(data_->warning[i].number);
+  if (total > warnings_seen_) counters_.mujoco_warnings += total - warnings_seen_;
+  warnings_seen_ = total;
+}
+
+void MujocoWorld::Impl::refreshOutputs() {
+  truth_.time = data_->time;
+  truth_.step = counters_.control_steps;
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    Vehicle& v = vehicles_[i];
+    VehicleTruth& t = truth_.vehicles[i];
+    t.state = readState(v);
+    // Generalized constraint + passive force on the free joint: linear part world frame,
+    // angular part body frame (about the body origin = centre of mass). Wind is an applied
+    // force, so it is added explicitly.
+    const double* c = data_->qfrc_constraint + v.dof_adr;
+    const double* p = data_->qfrc_passive + v.dof_adr;
+    t.external_wrench.force = Eigen::Vector3d(c[0] + p[0], c[1] + p[1], c[2] + p[2]) + v.wind;
+    t.external_torque_body = Eigen::Vector3d(c[3] + p[3], c[4] + p[4], c[5] + p[5]);
+    t.external_wrench.yaw_torque = t.external_torque_body.z();
+    t.rotor_speeds = v.motors.speeds();
+    t.rotor_speed_setpoints = v.autopilot.rotorSpeedSetpoints();
+    t.mode = v.autopilot.mode();
+
+    v.estimator.sample(kPhysicsPeriod * kStepsPerControl);
+    v.rotor_measurement.stamp = data_->time;
+    for (int k = 0; k < model::kRotorCount; ++k) {
+      v.rotor_measurement.speeds[k] =
+          std::max(0.0, v.motors.speeds()[k] + v.rotor_noise.gaussian(config_.rotor_speed_noise));
+    }
+  }
+  if (payload_body_ >= 0) {
+    PayloadTruth& pt = truth_.payload;
+    const double* x = data_->xpos + 3 * payload_body_;
+    const double* q = data_->xquat + 4 * payload_body_;
+    pt.position = Eigen::Vector3d(x[0], x[1], x[2]);
+    pt.orientation = Eigen::Quaterniond(q[0], q[1], q[2], q[3]).normalized();
+    std::array<double, 6> vel{};  // [angular; linear], world orientation
+    mj_objectVelocity(model_, data_, mjOBJ_BODY, payload_body_, vel.data(), 0);
+    pt.velocity = Eigen::Vector3d(vel[3], vel[4], vel[5]);
+    pt.angular_velocity = pt.orientation.conjugate() * Eigen::Vector3d(vel[0], vel[1], vel[2]);
+  }
+  for (std::size_t w = 0; w < wire_tendons_.size(); ++w) {
+    const int t = wire_tendons_[w];
+    WireTruth& wt = truth_.wires[w];
+    wt.length = data_->ten_length[t];
+    wt.max_length = model_->tendon_range[2 * t + 1];
+    wt.tension = 0.0;
+    for (int r = 0; r < data_->nefc; ++r) {
+      if (data_->efc_type[r] == mjCNSTR_LIMIT_TENDON && data_->efc_id[r] == t) {
+        wt.tension += data_->efc_force[r];
+      }
+    }
+  }
+  countWarnings();
+}
+
+CommandResult MujocoWorld::Impl::setCommand(int index, const AttitudeThrustCommand& command,
+                                            double stamp) {
+  if (index < 0 || index >= static_cast<int>(vehicles_.size())) {
+    throw std::out_of_range("MujocoWorld::setCommand: no vehicle index " + std::to_string(index));
+  }
+  Vehicle& v = vehicles_[index];
+  const bool finite = std::isfinite(command.roll) && std::isfinite(command.pitch) &&
+                      std::isfinite(command.yaw_rate) && std::isfinite(command.thrust) &&
+                      std::isfinite(stamp);
+  // A stamp from the future or older than the last accepted one is not an answer to any
+  // state this world produced.
+  if (!finite || stamp > data_->time + 1e-9 || stamp < v.autopilot.lastCommandStamp()) {
+    ++counters_.rejected_commands;
+    return CommandResult::kRejected;
+  }
+  AttitudeThrustCommand c = command;
+  const bool clamped = v.autopilot.clampToEnvelope(c);
+  v.autopilot.setCommand(c, stamp);
+  if (clamped) {
+    ++counters_.clamped_commands;
+    return CommandResult::kClamped;
+  }
+  ++counters_.accepted_commands;
+  return CommandResult::kAccepted;
+}
+
+void MujocoWorld::Impl::stepControlPeriod() {
+  for (int i = 0; i < kStepsPerControl; ++i) physicsStep();
+  ++counters_.control_steps;
+  // Outputs at exactly t_k: actors at t_k, then a forward pass for the constraint forces.
+  applyActors(data_->time, false);
+  mj_forward(model_, data_);
+  refreshOutputs();
+}
+
+const Vehicle& MujocoWorld::Impl::vehicle(int index) const {
+  if (index < 0 || index >= static_cast<int>(vehicles_.size())) {
+    throw std::out_of_range("MujocoWorld: no vehicle index " + std::to_string(index));
+  }
+  return vehicles_[index];
+}
+
+// --- public interface ------------------------------------------------------------------------
+
+MujocoWorld::MujocoWorld(const WorldConfig& config) : impl_(std::make_unique<Impl>(config)) {}
+MujocoWorld::~MujocoWorld() = default;
+
+const WorldConfig& MujocoWorld::config() const {
+  return impl_->config_;
+}
+const std::vector<std::string>& MujocoWorld::vehicleNames() const {
+  return impl_->names_;
+}
+int MujocoWorld::vehicleCount() const {
+  return static_cast<int>(impl_->vehicles_.size());
+}
+
+int MujocoWorld::vehicleIndex(const std::string& name) const {
+  std::string known;
+  for (std::size_t i = 0; i < impl_->names_.size(); ++i) {
+    if (impl_->names_[i] == name) return static_cast<int>(i);
+    known += (i ? ", " : "") + impl_->names_[i];
+  }
+  throw std::invalid_argument("unknown vehicle '" + name + "' (this world has: " + known + ")");
+}
+
+double MujocoWorld::time() const {
+  return impl_->data_->time;
+}
+std::uint64_t MujocoWorld::step() const {
+  return impl_->counters_.control_steps;
+}
+const model::FireflyParameters& MujocoWorld::nominalParameters() const {
+  return impl_->nominal_;
+}
+const model::FireflyParameters& MujocoWorld::trueParameters(int vehicle) const {
+  return impl_->vehicle(vehicle).true_params;
+}
+CommandResult MujocoWorld::setCommand(int vehicle, const AttitudeThrustCommand& command,
+                                      double stamp) {
+  return impl_->setCommand(vehicle, command, stamp);
+}
+void MujocoWorld::stepControlPeriod() {
+  impl_->stepControlPeriod();
+}
+const StateEstimate& MujocoWorld::stateEstimate(int vehicle) const {
+  return impl_->vehicle(vehicle).estimator.estimate();
+}
+const RotorSpeedMeasurement& MujocoWorld::measuredRotorSpeeds(int vehicle) const {
+  return impl_->vehicle(vehicle).rotor_measurement;
+}
+const GroundTruth& MujocoWorld::groundTruth() const {
+  return impl_->truth_;
+}
+AutopilotMode MujocoWorld::autopilotMode(int vehicle) const {
+  return impl_->vehicle(vehicle).autopilot.mode();
+}
+const WorldCounters& MujocoWorld::counters() const {
+  return impl_->counters_;
+}
+const mjModel* MujocoWorld::mujocoModel() const {
+  return impl_->model_;
+}
+const mjData* MujocoWorld::mujocoData() const {
+  return impl_->data_;
+}
+
+}  // namespace passive_force_control::sim

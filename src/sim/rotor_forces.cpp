@@ -1,0 +1,47 @@
+#include "passive_force_control/sim/rotor_forces.h"
+
+#include <Eigen/Geometry>
+#include <cmath>
+
+namespace passive_force_control::sim {
+
+RotorForces::RotorForces(const model::FireflyParameters& params) : params_(params) {
+  for (int i = 0; i < model::kRotorCount; ++i) {
+    positions_[i] = params.arm_length * Eigen::Vector3d(std::cos(params.rotor_angles[i]),
+                                                        std::sin(params.rotor_angles[i]), 0.0);
+  }
+}
+
+BodyWrench RotorForces::wrench(const Eigen::Vector3d& v_body, const Eigen::Vector3d& omega,
+                               const model::RotorVector& n) const {
+  BodyWrench w;
+  const Eigen::Vector3d z(0.0, 0.0, 1.0);
+  Eigen::Vector3d momentum = Eigen::Vector3d::Zero();
+  double speed_sum = 0.0;
+  for (int i = 0; i < model::kRotorCount; ++i) {
+    const double thrust = params_.thrust_constant * n[i] * n[i];
+    const Eigen::Vector3d f = thrust * z;
+    w.force += f;
+    w.torque += positions_[i].cross(f);
+    // A rotor spinning +z (counter-clockwise) is driven against air drag: reaction -z.
+    w.torque -= params_.rotor_directions[i] * params_.moment_constant * thrust * z;
+    momentum += params_.rotor_inertia * params_.rotor_directions[i] * n[i] * z;
+    speed_sum += std::abs(n[i]);
+  }
+  // Euler's equation of body + spinning rotors: J w' = tau - w x (J w) - w x h.
+  w.torque -= omega.cross(momentum);
+  w.force += -params_.drag_coefficient * speed_sum * Eigen::Vector3d(v_body.x(), v_body.y(), 0.0);
+  return w;
+}
+
+FirstOrderMotors::FirstOrderMotors(double time_constant, double max_speed, double dt)
+    : alpha_(1.0 - std::exp(-dt / time_constant)), max_speed_(max_speed) {}
+
+const model::RotorVector& FirstOrderMotors::step(const model::RotorVector& setpoints) {
+  const model::RotorVector target = setpoints.cwiseMax(0.0).cwiseMin(max_speed_);
+  speeds_ += alpha_ * (target - speeds_);
+  speeds_ = speeds_.cwiseMax(0.0).cwiseMin(max_speed_);
+  return speeds_;
+}
+
+}  // namespace passive_force_control::sim
