@@ -26,3 +26,14 @@ endif()
 pfc_add_gtest(test_estimator_flights
   SOURCES test/estimation/test_estimator_flights.cpp
   LIBRARIES pfc_test_synthetic_flight)
+
+pfc_add_gtest(test_estimator_inputs
+  SOURCES test/estimation/test_estimator_inputs.cpp
+  LIBRARIES pfc_test_synthetic_flight)
+
+# Own binary: it replaces the global operator new to count allocations.
+pfc_add_gtest(test_estimator_no_allocation
+  SOURCES test/estimation/test_estimator_no_allocation.cpp
+  LIBRARIES pfc_test_synthetic_flight)
+
+pfc_add_benchmark(bench_estimator SOURCES benchmarks/bench_estimator.cpp LIBRARIES pfc_estimation)

@@ -10,7 +10,8 @@ OdometryMeasurement measurementFromBodyTwist(double time, const Eigen::Vector3d&
   m.time = time;
   m.position = position;
   m.orientation = orientation;
-  // A zero or non-finite quaternion yields a non-finite velocity, which the checker rejects.
+  // A non-finite quaternion yields a non-finite velocity and a zero one keeps norm 0: the
+  // checker rejects both.
   m.velocity = orientation.normalized() * body_velocity;
   m.angular_velocity = body_angular_velocity;
   return m;

@@ -160,11 +160,12 @@ InputVerdict UsqueForceEstimator::addOdometry(OdometryMeasurement m) {
     return verdict;
   }
   predict(dt, rotorSpeedsFor(time_, dt));
+  update(m);
   if (rotor_speeds_stale_) {
+    // After the update, so that the published covariance shows it.
     ++counters_.stale_rotor_steps;
     inflateWrenchCovariance();
   }
-  update(m);
   time_ = m.time;
   return verdict;
 }
@@ -193,8 +194,9 @@ void UsqueForceEstimator::inflateWrenchCovariance() {
 
 void UsqueForceEstimator::predict(double dt, const model::RotorVector& rotor_speeds) {
   // Cholesky square root of (n + lambda) P; on failure P is reset to P_0 and counted.
-  llt_.compute(sigma_scale_ * covariance_);
-  if (llt_.info() != Eigen::Success) {
+  // Eigen's LLT does not see NaN (comparisons with NaN are false): check finiteness too.
+  if (covariance_.allFinite()) llt_.compute(sigma_scale_ * covariance_);
+  if (!covariance_.allFinite() || llt_.info() != Eigen::Success) {
     ++counters_.cholesky_failures;
     covariance_ = initial_covariance_;
     llt_.compute(sigma_scale_ * covariance_);

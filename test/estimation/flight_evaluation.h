@@ -10,12 +10,12 @@
 namespace passive_force_control::test {
 
 struct EstimateSample {
-  double time;
-  Eigen::Vector4d estimate;  // F_x, F_y, F_z, tau_z
-  Eigen::Vector4d truth;
-  double attitude_error;  // rad, angle between estimated and true attitude
-  double true_speed;      // m/s
-  estimation::EstimateValidity validity;
+  double time = 0.0;
+  Eigen::Vector4d estimate = Eigen::Vector4d::Zero();  // F_x, F_y, F_z, tau_z
+  Eigen::Vector4d truth = Eigen::Vector4d::Zero();
+  double attitude_error = 0.0;  // rad, angle between estimated and true attitude
+  double true_speed = 0.0;      // m/s
+  estimation::EstimateValidity validity = estimation::EstimateValidity::kUninitialized;
 };
 
 /// Feeds rotor speeds and odometry of every frame (rotor speeds first, as the bridge does).

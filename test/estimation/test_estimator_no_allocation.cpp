@@ -1,0 +1,105 @@
+// Proves that one estimator step (rotor speeds + predict + update) allocates nothing: the
+// global operator new of this test binary counts every allocation while a flag is set.
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstdlib>
+#include <new>
+#include <string>
+#include <vector>
+
+#include "passive_force_control/estimation/usque_force_estimator.h"
+#include "synthetic_flight.h"
+
+namespace {
+std::atomic<bool> g_counting{false};
+std::atomic<long> g_allocations{0};
+}  // namespace
+
+void* operator new(std::size_t size) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size) {
+  return operator new(size);
+}
+void* operator new(std::size_t size, std::align_val_t align) {
+  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
+  const std::size_t a = static_cast<std::size_t>(align);
+  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
+  throw std::bad_alloc();
+}
+void* operator new[](std::size_t size, std::align_val_t align) {
+  return operator new(size, align);
+}
+void operator delete(void* p) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
+  std::free(p);
+}
+
+using namespace passive_force_control;
+
+TEST(NoAllocation, CounterSeesAllocations) {
+  // The instrument works: a vector allocation is counted.
+  g_allocations = 0;
+  g_counting = true;
+  std::vector<double>* v = new std::vector<double>(100);
+  g_counting = false;
+  delete v;
+  EXPECT_GE(g_allocations.load(), 2);
+}
+
+TEST(NoAllocation, EstimatorStepsAllocateNothing) {
+  const model::FireflyParameters v =
+      model::FireflyParameters::fromYamlFile(std::string(PFC_SOURCE_DIR) + "/config/firefly.yaml");
+  estimation::UsqueForceEstimator e(
+      v, estimation::ForceEstimatorParameters::fromYamlFile(std::string(PFC_SOURCE_DIR) +
+                                                            "/config/force_estimator.yaml"));
+  test::SyntheticFlight flight(v, test::Trajectory::kFigureEight,
+                               test::stepProfile({{2.0, 5.0, {Eigen::Vector3d(3, 0, 0), 0.1}}}),
+                               41);
+  std::vector<test::FlightFrame> frames;
+  for (int k = 0; k < 2000; ++k) frames.push_back(flight.next());
+  // Bad inputs, a gap and stale rotor speeds are part of the steps too.
+  frames[700].odometry.position.x() = std::numeric_limits<double>::quiet_NaN();
+  frames[900].odometry.orientation.coeffs() *= 1.01;
+
+  g_allocations = 0;
+  g_counting = true;
+  for (std::size_t k = 0; k < frames.size(); ++k) {
+    const test::FlightFrame& f = frames[k];
+    if (k < 1200 || k > 1220) e.addRotorSpeeds(f.time, f.rotor_speeds);  // stale window
+    if (k < 1500 || k > 1530) e.addOdometry(f.odometry);                 // gap
+    (void)e.validity();
+    (void)e.wrenchCovariance();
+  }
+  g_counting = false;
+  EXPECT_EQ(g_allocations.load(), 0);
+  EXPECT_EQ(e.counters().odometry_non_finite, 1u);
+  EXPECT_EQ(e.counters().odometry_quaternion_rejected, 1u);
+  EXPECT_EQ(e.counters().gap_resets, 1u);
+  EXPECT_GT(e.counters().stale_rotor_steps, 0u);
+  EXPECT_GT(e.counters().odometry_accepted, 1900u);
+}
