@@ -1,0 +1,61 @@
+"""The end-of-run handshake with `rosbag record` and reading its bag into numpy arrays."""
+import os
+import time
+
+import numpy as np
+import rosbag
+import rosnode
+import rospy
+
+
+def stop_recorder(node_name, bag_path, timeout=30.0):
+    """Asks the recorder node to shut down and waits until its bag is closed (no .active file).
+
+    Raises RuntimeError when the bag does not appear: a scenario must never report metrics from
+    a truncated recording.
+    """
+    rosnode.kill_nodes([node_name])
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if os.path.exists(bag_path) and not os.path.exists(bag_path + ".active"):
+            return bag_path
+        time.sleep(0.1)
+    raise RuntimeError("recorder %s did not close %s within %.0f s" % (node_name, bag_path, timeout))
+
+
+def read_topics(bag_path, extractors):
+    """extractors: topic -> function(msg) -> list of floats. Returns topic -> (t, values) arrays,
+    t from the message header stamp when it has one, else the bag receive time."""
+    rows = {topic: ([], []) for topic in extractors}
+    with rosbag.Bag(bag_path) as bag:
+        for topic, msg, t_recv in bag.read_messages(topics=list(extractors.keys())):
+            header = getattr(msg, "header", None)
+            t = header.stamp.to_sec() if header is not None else t_recv.to_sec()
+            rows[topic][0].append(t)
+            rows[topic][1].append(extractors[topic](msg))
+    out = {}
+    for topic, (ts, vs) in rows.items():
+        out[topic] = (np.asarray(ts, dtype=float), np.asarray(vs, dtype=float))
+    return out
+
+
+def resample(t_src, v_src, t_dst):
+    """Linear interpolation of each column of v_src at t_dst (NaN outside the source range)."""
+    v_src = np.atleast_2d(np.asarray(v_src, dtype=float))
+    if v_src.shape[0] != len(t_src):
+        v_src = v_src.T
+    out = np.full((len(t_dst), v_src.shape[1]), np.nan)
+    if len(t_src) < 2:
+        return out
+    for j in range(v_src.shape[1]):
+        out[:, j] = np.interp(t_dst, t_src, v_src[:, j], left=np.nan, right=np.nan)
+    return out
+
+
+def wait_for_sim_time(timeout_wall=60.0):
+    """Blocks until /clock runs (sim time > 0)."""
+    deadline = time.monotonic() + timeout_wall
+    while not rospy.is_shutdown() and rospy.Time.now().to_sec() <= 0.0:
+        if time.monotonic() > deadline:
+            raise RuntimeError("no /clock after %.0f s: is the world running?" % timeout_wall)
+        time.sleep(0.05)

@@ -1,0 +1,48 @@
+"""Writes a scenario's outputs: metrics.json (flat name -> number), CSV time series, PNG plots."""
+import csv
+import json
+import math
+import os
+
+import numpy as np
+
+
+def write_metrics(out_dir, metrics):
+    """Writes metrics.json; every value must be a finite number (bool counts as 0/1)."""
+    flat = {}
+    for key, value in metrics.items():
+        value = float(value)
+        if not math.isfinite(value):
+            raise ValueError("metric %s is not finite: %r" % (key, value))
+        flat[key] = value
+    os.makedirs(out_dir, exist_ok=True)
+    path = os.path.join(out_dir, "metrics.json")
+    with open(path, "w") as f:
+        json.dump(flat, f, indent=2, sort_keys=True)
+        f.write("\n")
+    return path
+
+
+def write_csv(path, columns):
+    """columns: ordered dict name -> 1-D array, all the same length."""
+    names = list(columns.keys())
+    data = [np.asarray(columns[n], dtype=float) for n in names]
+    n = len(data[0]) if data else 0
+    if any(len(d) != n for d in data):
+        raise ValueError("CSV columns of %s have different lengths" % path)
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(names)
+        for i in range(n):
+            w.writerow(["%.6g" % d[i] for d in data])
+    return path
+
+
+def figure():
+    """A matplotlib figure module with the headless backend selected."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    return plt
