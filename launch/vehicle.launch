@@ -12,9 +12,16 @@
   <arg name="admittance_config" default="$(find passive_force_control)/config/admittance_$(arg role).yaml"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
   <arg name="manager" default="$(arg mav_name)_manager"/>
+  <!-- Driver-side topics (relative to the vehicle namespace); onboard.launch remaps them. -->
+  <arg name="odometry_topic" default="odometry"/>
+  <arg name="rotor_speeds_topic" default="rotor_speeds"/>
+  <arg name="command_topic" default="command/attitude_thrust"/>
 
   <group ns="$(arg mav_name)">
     <param name="mav_name" value="$(arg mav_name)"/>
+    <remap from="odometry" to="$(arg odometry_topic)"/>
+    <remap from="rotor_speeds" to="$(arg rotor_speeds_topic)"/>
+    <remap from="command/attitude_thrust" to="$(arg command_topic)"/>
     <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen" required="true">
       <param name="num_worker_threads" value="2"/>
     </node>
