@@ -22,3 +22,21 @@ pfc_add_benchmark(bench_admittance SOURCES benchmarks/bench_admittance.cpp
 install(TARGETS pfc_admittance
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+
+# --- nodelet ------------------------------------------------------------------------------------
+add_library(pfc_admittance_nodelet src/nodelets/admittance_controller_nodelet.cpp)
+target_link_libraries(pfc_admittance_nodelet pfc_admittance ${catkin_LIBRARIES})
+add_dependencies(pfc_admittance_nodelet ${PROJECT_NAME}_generate_messages_cpp)
+install(TARGETS pfc_admittance_nodelet
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+
+# --- rostests: a real nodelet manager -----------------------------------------------------------
+pfc_add_rostest_gtest(test_admittance_nodelet test/admittance_nodelet.test
+  SOURCES test/admittance/test_admittance_nodelet.cpp LIBRARIES pfc_admittance)
+pfc_add_rostest_gtest(test_admittance_bad_config test/admittance_bad_config.test
+  SOURCES test/admittance/test_admittance_bad_config.cpp)
+if(CATKIN_ENABLE_TESTING)
+  add_dependencies(test_admittance_nodelet pfc_admittance_nodelet)
+  add_dependencies(test_admittance_bad_config pfc_admittance_nodelet)
+endif()
