@@ -18,5 +18,5 @@ install(TARGETS pfc_sim
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 pfc_add_gtest(test_sim
-  SOURCES test/sim/test_cross_check.cpp
+  SOURCES test/sim/test_cross_check.cpp test/sim/test_world_physics.cpp test/sim/test_autopilot.cpp
   LIBRARIES pfc_sim)

@@ -7,7 +7,7 @@
   <include file="firefly.xml"/>
   <worldbody>
     <geom name="wall" type="plane" pos="0 -1.94 1.5" euler="-90 0 0" size="3 1.5 0.1"
-          material="wall" priority="1" solref="0.11 1" solimp="0.9 0.95 0.001"
+          material="wall" priority="1" solref="0.1 1" solimp="0.9 0.95 0.001"
           friction="0.4 0.005 0.0001" condim="3"/>
     <body name="firefly1" pos="0 0 1.0" childclass="firefly">
       <freejoint name="firefly1_joint"/>

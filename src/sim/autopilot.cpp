@@ -11,6 +11,28 @@ namespace passive_force_control::sim {
 Autopilot::Autopilot(const model::FireflyParameters& nominal, const AutopilotConfig& config)
     : nominal_(nominal), allocation_(nominal), config_(config) {
   config_.validate();
+  const Eigen::Matrix<double, 4, model::kRotorCount>& a = allocation_.allocation();
+  mixer_ = a.transpose() * (a * a.transpose()).inverse();  // right pseudo-inverse
+}
+
+model::RotorVector Autopilot::mix(const model::RotorWrench& u) const {
+  const double max_sq = nominal_.max_rotor_speed * nominal_.max_rotor_speed;
+  const model::RotorVector base = mixer_ * model::RotorWrench(u[0], u[1], 0.0, u[3]);
+  const model::RotorVector yaw = mixer_.col(2) * u[2];
+  double scale = 1.0;  // largest share of the yaw torque that keeps every rotor in range
+  for (int i = 0; i < model::kRotorCount; ++i) {
+    // The range, widened to include base (yaw may not worsen an already clipped rotor).
+    const double lo = std::min(0.0, base[i]);
+    const double hi = std::max(max_sq, base[i]);
+    if (base[i] + yaw[i] < lo - 1e-12 && yaw[i] < 0.0) {
+      scale = std::min(scale, (lo - base[i]) / yaw[i]);
+    } else if (base[i] + yaw[i] > hi + 1e-12 && yaw[i] > 0.0) {
+      scale = std::min(scale, (hi - base[i]) / yaw[i]);
+    }
+  }
+  scale = std::clamp(scale, 0.0, 1.0);
+  const model::RotorVector n_squared = base + scale * yaw;
+  return n_squared.cwiseMax(0.0).cwiseMin(max_sq).cwiseSqrt();
 }
 
 bool Autopilot::clampToEnvelope(AttitudeThrustCommand& c) const {
@@ -84,8 +106,7 @@ bool Autopilot::update(double time, const model::RigidBodyState& s) {
                               config_.yaw_rate_gain * (c.yaw_rate - w.z()));
   const Eigen::Vector3d& j = nominal_.inertia;
   const Eigen::Vector3d torque = j.cwiseProduct(alpha) + w.cross(j.cwiseProduct(w));
-  setpoints_ = allocation_.rotorSpeeds(model::RotorWrench(torque.x(), torque.y(), torque.z(),
-                                                          c.thrust));  // eq. 1-2 inverted
+  setpoints_ = mix(model::RotorWrench(torque.x(), torque.y(), torque.z(), c.thrust));
   return entered_failsafe;
 }
 

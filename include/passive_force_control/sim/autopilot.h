@@ -33,9 +33,14 @@ class Autopilot {
   AutopilotMode mode() const { return mode_; }
   double lastCommandStamp() const { return last_stamp_; }
 
+  /// The mixer with priorities, as on real autopilots: thrust and roll/pitch torque first,
+  /// the yaw torque scaled down to what the rotors can still give within 0..max speed.
+  model::RotorVector mix(const model::RotorWrench& wrench) const;
+
  private:
   model::FireflyParameters nominal_;
   model::RotorAllocation allocation_;
+  Eigen::Matrix<double, model::kRotorCount, 4> mixer_;  // pseudo-inverse of K A (eq. 1-2)
   AutopilotConfig config_;
   AttitudeThrustCommand command_;
   double last_stamp_ = 0.0;

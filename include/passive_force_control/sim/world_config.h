@@ -43,7 +43,7 @@ struct ModelMismatch {
 /// The autopilot as on the real Firefly: attitude loop + mixer at the physics rate (1 kHz).
 struct AutopilotConfig {
   double attitude_frequency = 25.0;     // rad/s, natural frequency of the roll/pitch loop
-  double attitude_damping = 0.8;        // damping ratio of the roll/pitch loop
+  double attitude_damping = 1.0;        // damping ratio of the roll/pitch loop
   double yaw_rate_gain = 12.0;          // 1/s, yaw-rate loop
   double max_tilt = 0.6;                // rad, roll/pitch commands are clamped to +-max_tilt
   double max_yaw_rate = 3.0;            // rad/s
