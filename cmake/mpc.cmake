@@ -25,7 +25,8 @@ add_library(pfc_linear_mpc
   src/control/linear_mpc_disturbance_observer.cpp
   src/control/linear_mpc_qpoases_solver.cpp
   src/control/linear_mpc_proxqp_solver.cpp
-  src/control/linear_mpc.cpp)
+  src/control/linear_mpc.cpp
+  src/control/linear_mpc_failsafe.cpp)
 target_include_directories(pfc_linear_mpc PUBLIC include ${EIGEN3_INCLUDE_DIRS})
 # ProxQP is header-only; its include dir is private to keep its headers out of ours.
 target_include_directories(pfc_linear_mpc SYSTEM PRIVATE ${PROXSUITE_INCLUDE_DIR})
@@ -39,3 +40,15 @@ pfc_add_gtest(test_linear_mpc
   LIBRARIES pfc_linear_mpc)
 
 pfc_add_benchmark(bench_mpc SOURCES benchmarks/bench_mpc.cpp LIBRARIES pfc_linear_mpc)
+
+# --- nodelet ------------------------------------------------------------------------------------
+add_library(pfc_linear_mpc_nodelet src/nodelets/linear_mpc_nodelet.cpp)
+target_link_libraries(pfc_linear_mpc_nodelet pfc_linear_mpc ${catkin_LIBRARIES})
+add_dependencies(pfc_linear_mpc_nodelet ${PROJECT_NAME}_generate_messages_cpp)
+
+install(TARGETS pfc_linear_mpc pfc_linear_mpc_nodelet
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+
+pfc_add_rostest_gtest(test_linear_mpc_nodelet test/mpc/linear_mpc_nodelet.test
+  SOURCES test/mpc/test_linear_mpc_nodelet.cpp)

@@ -1,0 +1,17 @@
+<!-- LinearMpc (position and attitude control) in a vehicle's nodelet manager. Topics relative to
+     the vehicle namespace: odometry, reference, reference_trajectory, [external_wrench] ->
+     command/attitude_thrust (one per odometry message), predicted_trajectory; /diagnostics. -->
+<launch>
+  <arg name="manager"/>
+  <arg name="mav_name"/>
+  <arg name="vehicle_config" default="$(find passive_force_control)/config/firefly.yaml"/>
+  <arg name="mpc_config" default="$(find passive_force_control)/config/linear_mpc.yaml"/>
+  <arg name="disturbance_source" default="" doc="none | observer | external_wrench; empty: the YAML's"/>
+  <node pkg="nodelet" type="nodelet" name="linear_mpc"
+        args="load passive_force_control/LinearMpc $(arg manager)" output="screen">
+    <param name="config_file" value="$(arg mpc_config)"/>
+    <param name="vehicle_config" value="$(arg vehicle_config)"/>
+    <param name="mav_name" value="$(arg mav_name)"/>
+    <param if="$(eval disturbance_source != '')" name="disturbance_source" value="$(arg disturbance_source)"/>
+  </node>
+</launch>
