@@ -37,3 +37,11 @@ pfc_add_gtest(test_estimator_no_allocation
   LIBRARIES pfc_test_synthetic_flight)
 
 pfc_add_benchmark(bench_estimator SOURCES benchmarks/bench_estimator.cpp LIBRARIES pfc_estimation)
+
+# ForceEstimator nodelet (thin wrapper; target name fixed by nodelets.xml).
+add_library(pfc_force_estimator_nodelet src/nodelets/force_estimator_nodelet.cpp)
+target_link_libraries(pfc_force_estimator_nodelet pfc_estimation ${catkin_LIBRARIES})
+add_dependencies(pfc_force_estimator_nodelet ${PROJECT_NAME}_generate_messages_cpp)
+install(TARGETS pfc_force_estimator_nodelet
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})

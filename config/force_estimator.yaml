@@ -42,3 +42,4 @@ publishing:
   marker_scale: 0.1               # m of arrow per N of force
   diagnostics_period: 1.0         # s
   expected_odometry_rate: 100.0   # Hz, for the diagnostics frequency check
+  publish_invalid_wrench: false   # false: external_wrench only while the estimate is valid

@@ -17,4 +17,17 @@ OdometryMeasurement measurementFromBodyTwist(double time, const Eigen::Vector3d&
   return m;
 }
 
+OdometryMeasurement measurementFromWorldTwist(double time, const Eigen::Vector3d& position,
+                                              const Eigen::Quaterniond& orientation,
+                                              const Eigen::Vector3d& world_velocity,
+                                              const Eigen::Vector3d& world_angular_velocity) {
+  OdometryMeasurement m;
+  m.time = time;
+  m.position = position;
+  m.orientation = orientation;
+  m.velocity = world_velocity;
+  m.angular_velocity = orientation.normalized().conjugate() * world_angular_velocity;
+  return m;
+}
+
 }  // namespace passive_force_control::estimation

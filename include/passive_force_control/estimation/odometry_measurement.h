@@ -25,4 +25,11 @@ OdometryMeasurement measurementFromBodyTwist(double time, const Eigen::Vector3d&
                                              const Eigen::Vector3d& body_velocity,
                                              const Eigen::Vector3d& body_angular_velocity);
 
+/// For drivers whose odometry twist is in the world frame (child_frame_id equal to the header
+/// frame): omega_body = R(q)' omega_world.
+OdometryMeasurement measurementFromWorldTwist(double time, const Eigen::Vector3d& position,
+                                              const Eigen::Quaterniond& orientation,
+                                              const Eigen::Vector3d& world_velocity,
+                                              const Eigen::Vector3d& world_angular_velocity);
+
 }  // namespace passive_force_control::estimation

@@ -1,0 +1,19 @@
+<!-- ForceEstimator (USQUE UKF, paper IV) in a vehicle's nodelet manager. Topics relative to the
+     vehicle namespace: odometry, rotor_speeds -> external_wrench, external_wrench_covariance,
+     estimated_odometry, external_wrench_marker, force_estimator_status; diagnostics on
+     /diagnostics. See docs/estimator.md. -->
+<launch>
+  <arg name="manager"/>
+  <arg name="mav_name"/>
+  <arg name="vehicle_config" default="$(find passive_force_control)/config/firefly.yaml"/>
+  <arg name="estimator_config" default="$(find passive_force_control)/config/force_estimator.yaml"/>
+  <arg name="publish_debug_addresses" default="false" doc="publish ~debug/external_wrench_address (zero-copy test)"/>
+  <node pkg="nodelet" type="nodelet" name="force_estimator"
+        args="load passive_force_control/ForceEstimator $(arg manager)" output="screen">
+    <param name="config_file" value="$(arg estimator_config)"/>
+    <param name="vehicle_config" value="$(arg vehicle_config)"/>
+    <param name="mav_name" value="$(arg mav_name)"/>
+    <param name="body_frame" value="$(arg mav_name)/base_link"/>
+    <param name="publish_debug_addresses" value="$(arg publish_debug_addresses)"/>
+  </node>
+</launch>
