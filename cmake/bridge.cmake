@@ -66,7 +66,7 @@ if(TARGET pfc_sim)
   list(APPEND PFC_BRIDGE_TARGETS pfc_world_nodelet)
   if(CATKIN_ENABLE_TESTING)
     pfc_add_rostest_gtest(test_world_bridge test/world_bridge.test
-      SOURCES test/bridge/test_world_bridge.cpp)
+      SOURCES test/bridge/test_world_bridge.cpp LIBRARIES pfc_model)
     add_dependencies(test_world_bridge pfc_world_nodelet pfc_hardware_bridge_nodelet)
   endif()
 else()

@@ -9,7 +9,8 @@
 namespace passive_force_control::bridge {
 
 struct LcmVehicleLink::AtomicCounters {
-  std::atomic<uint64_t> states{0}, state_malformed{0}, state_invalid{0}, state_out_of_order{0};
+  std::atomic<uint64_t> states{0}, states_resent{0}, state_malformed{0}, state_invalid{0},
+      state_out_of_order{0};
   std::atomic<uint64_t> rotor_speeds{0}, rotor_speeds_malformed{0}, rotor_speeds_invalid{0},
       rotor_speeds_out_of_order{0};
   std::atomic<uint64_t> world_status_malformed{0};
@@ -101,6 +102,18 @@ void LcmVehicleLink::onStatePacket(const lcm::ReceiveBuffer* rbuf, const std::st
   counters_->state_missed = state_seq_.missedTotal();
   const int64_t latest = latest_step_.load();
   const bool restarted = seq == SequenceResult::kRestarted;
+  if (seq != SequenceResult::kRepeated && !restarted && latest >= 0 && state_msg_.step == latest &&
+      state_msg_.stamp == latest_stamp_.load()) {
+    // A re-send of the latest step: the world waits for an answer. Pass it on once more only
+    // if this vehicle has not answered it yet (its stack may have missed the first one).
+    ++counters_->states_resent;
+    if (last_command_step_.load() >= latest) {
+      listener_->onStateResent(state_msg_);
+    } else {
+      listener_->onState(state_msg_);
+    }
+    return;
+  }
   if (seq == SequenceResult::kRepeated ||
       (!restarted && latest >= 0 &&
        (state_msg_.step <= latest || state_msg_.stamp < latest_stamp_.load()))) {
@@ -211,6 +224,7 @@ CommandResult LcmVehicleLink::sendCommand(const AttitudeThrustValues& command, d
     msg.thrust = values.thrust;
   }
   publish(msg);
+  last_command_step_ = result.step;
   ++counters_->commands_sent;
   result.sent = true;
   return result;
@@ -224,6 +238,7 @@ VehicleLinkCounters LcmVehicleLink::counters() const {
   const AtomicCounters& c = *counters_;
   VehicleLinkCounters s;
   s.states = c.states;
+  s.states_resent = c.states_resent;
   s.state_malformed = c.state_malformed;
   s.state_invalid = c.state_invalid;
   s.state_gaps = c.state_gaps;

@@ -5,8 +5,8 @@
 #include <diagnostic_updater/diagnostic_updater.h>
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
-#include <pluginlib/class_list_macros.hpp>
 #include <ros/ros.h>
+#include <pluginlib/class_list_macros.hpp>
 
 #include <Eigen/Geometry>
 #include <atomic>
@@ -145,6 +145,11 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
     ++odometry_published_;
   }
 
+  void onStateResent(const pfc_lcm::vehicle_state_t& /*s*/) override {
+    last_state_ros_ = ros::Time::now();
+    last_state_wall_ = ros::WallTime::now();
+  }
+
   void onRotorSpeeds(const pfc_lcm::rotor_speeds_t& r) override {
     RotorSpeedsPtr msg(new RotorSpeeds);
     msg->header.stamp = ros::Time(r.stamp);
@@ -250,6 +255,7 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
     stat.add("lcm_url", link_config_.url);
     stat.add("latest_step", link_->latestStep());
     stat.add("states", c.states);
+    stat.add("states_resent", c.states_resent);
     stat.add("state_malformed", c.state_malformed);
     stat.add("state_invalid", c.state_invalid);
     stat.add("state_sequence_gaps", c.state_gaps);

@@ -264,6 +264,22 @@ TEST_F(LcmLinkTest, CommandsAreStampedWithTheLatestStep) {
   EXPECT_EQ(world_->takeCommand(0)->step, 4);
 }
 
+TEST_F(LcmLinkTest, ResentStepIsForwardedUntilAnswered) {
+  deliverStep(0);
+  world_->publishState(0, state(0));  // re-send: not answered yet -> forwarded again
+  ASSERT_TRUE(
+      pumpUntil([&] { pumpVehicle(); }, [&] { return vehicle_->counters().states_resent == 1; }));
+  EXPECT_EQ(alpha_listener_.states.size(), 2u);
+  vehicle_->sendCommand({0.0, 0.0, 0.0, 14.0}, 0.0);
+  world_->publishState(0, state(0));  // answered: not forwarded
+  ASSERT_TRUE(
+      pumpUntil([&] { pumpVehicle(); }, [&] { return vehicle_->counters().states_resent == 2; }));
+  EXPECT_EQ(alpha_listener_.states.size(), 2u);
+  EXPECT_EQ(vehicle_->counters().state_out_of_order, 0u);
+  ASSERT_TRUE(pumpUntil([&] { pumpWorld(); }, [&] { return world_->answered(0); }));
+  EXPECT_EQ(world_->counters(0).commands, 1u);
+}
+
 TEST_F(LcmLinkTest, CommandBeforeAnyStateIsNotSent) {
   const pfc::CommandResult r = vehicle_->sendCommand({0.0, 0.0, 0.0, 14.0}, 0.0);
   EXPECT_FALSE(r.sent);

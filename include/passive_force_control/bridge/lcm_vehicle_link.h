@@ -46,6 +46,9 @@ class VehicleLinkListener {
   virtual ~VehicleLinkListener() = default;
   virtual void onState(const pfc_lcm::vehicle_state_t& state) = 0;
   virtual void onRotorSpeeds(const pfc_lcm::rotor_speeds_t& speeds) = 0;
+  /// The world re-sent the latest state (it waits for this vehicle's answer to start):
+  /// already answered, so not passed to onState again, but the stream is alive.
+  virtual void onStateResent(const pfc_lcm::vehicle_state_t& /*state*/) {}
   virtual void onWorldStatus(const pfc_lcm::world_status_t& /*status*/) {}
   virtual void onLinkProblem(LinkProblem problem, const std::string& what) = 0;
 };
@@ -53,6 +56,7 @@ class VehicleLinkListener {
 /// Snapshot of the link's counters (diagnostics).
 struct VehicleLinkCounters {
   uint64_t states = 0;
+  uint64_t states_resent = 0;  // re-sends of the latest step (world start-up), not faults
   uint64_t state_malformed = 0;
   uint64_t state_invalid = 0;
   uint64_t state_gaps = 0;
@@ -127,6 +131,7 @@ class LcmVehicleLink {
   std::atomic<int64_t> latest_step_{-1};
   std::atomic<double> latest_stamp_{0.0};
   std::atomic<int64_t> command_seq_{0};
+  std::atomic<int64_t> last_command_step_{-1};
 
   struct AtomicCounters;
   std::unique_ptr<AtomicCounters> counters_;

@@ -1,0 +1,21 @@
+<!-- HardwareBridge of one vehicle, loaded into that vehicle's nodelet manager (see
+     vehicle.launch; included inside the vehicle's namespace). LCM <mav>/state and
+     <mav>/rotor_speeds -> odometry, rotor_speeds; command/attitude_thrust -> LCM <mav>/command. -->
+<launch>
+  <arg name="manager"/>
+  <arg name="mav_name"/>
+  <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
+  <arg name="vehicle_config" default="$(find passive_force_control)/config/firefly.yaml"/>
+  <arg name="stale_timeout" default="0.05" doc="s without a state (sim time in simulation) -> stale"/>
+
+  <node pkg="nodelet" type="nodelet" name="hardware_bridge"
+        args="load passive_force_control/HardwareBridge $(arg manager)" output="screen" required="true">
+    <param name="mav_name" value="$(arg mav_name)"/>
+    <param name="lcm_url" value="$(arg lcm_url)"/>
+    <param name="vehicle_config" value="$(arg vehicle_config)"/>
+    <param name="stale_timeout" value="$(arg stale_timeout)"/>
+    <param name="stale_wall_timeout" value="1.0"/>
+    <param name="max_tilt" value="0.6"/>
+    <param name="max_yaw_rate" value="3.0"/>
+  </node>
+</launch>

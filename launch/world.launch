@@ -1,0 +1,40 @@
+<!-- The MuJoCo world that plays the vehicles' hardware, in its own nodelet manager. It publishes
+     /clock (so everything runs on sim time), ground truth, tf and markers, and talks to each
+     vehicle's HardwareBridge over LCM.
+       roslaunch passive_force_control world.launch scene:=transport estimator:=vi
+     Lockstep (default): the world steps only when every vehicle answered the step, so a seed
+     reproduces a run bit for bit whatever the machine load. lockstep:=false paces in real time. -->
+<launch>
+  <arg name="scene" default="hover_wire" doc="scene name: config/scenes/SCENE.yaml"/>
+  <arg name="world_config" default="$(find passive_force_control)/config/scenes/$(arg scene).yaml"/>
+  <arg name="nodelet_config" default="$(find passive_force_control)/config/world.yaml"/>
+  <arg name="seed" default="-1" doc="noise seed; -1 keeps the world_config's"/>
+  <arg name="estimator" default="" doc="mocap or vi; empty keeps the world_config's"/>
+  <arg name="lockstep" default="true"/>
+  <arg name="real_time_factor" default="0" doc="pacing target; 0 = as fast as lockstep allows (needs > 0 without lockstep)"/>
+  <arg name="end_time" default="0" doc="s of sim time after which the world stops; 0 = never"/>
+  <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
+  <arg name="rviz" default="false"/>
+  <arg name="rviz_config" default="$(find passive_force_control)/rviz/transport.rviz"/>
+  <arg name="manager" default="world_manager"/>
+
+  <param name="/use_sim_time" value="true"/>
+
+  <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen" required="true">
+    <param name="num_worker_threads" value="2"/>
+  </node>
+  <node pkg="nodelet" type="nodelet" name="mujoco_world"
+        args="load passive_force_control/MujocoWorld $(arg manager)" output="screen" required="true">
+    <param name="world_config" value="$(arg world_config)"/>
+    <param name="config_file" value="$(arg nodelet_config)"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="estimator" value="$(arg estimator)"/>
+    <param name="lockstep" value="$(arg lockstep)"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="end_time" value="$(arg end_time)"/>
+    <param name="lcm_url" value="$(arg lcm_url)"/>
+  </node>
+
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(arg rviz_config)"/>
+</launch>
