@@ -19,4 +19,6 @@ install(TARGETS pfc_sim
 
 pfc_add_gtest(test_sim
   SOURCES test/sim/test_cross_check.cpp test/sim/test_world_physics.cpp test/sim/test_autopilot.cpp
+          test/sim/test_determinism.cpp test/sim/test_bad_input.cpp
+          test/sim/test_stand_ins.cpp
   LIBRARIES pfc_sim)

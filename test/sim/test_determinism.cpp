@@ -1,0 +1,150 @@
+// The same config and seed give a bit-identical run; another seed gives different noise but
+// (noise being noise) the same physics up to the controller's reaction to it.
+
+#include <gtest/gtest.h>
+
+#include <cstring>
+#include <vector>
+
+#include <mujoco/mujoco.h>
+
+#include "passive_force_control/sim/scene_generator.h"
+#include "sim_test_support.h"
+
+namespace passive_force_control::sim {
+namespace {
+
+using testing::sceneConfig;
+using testing::SimplePositionController;
+
+// Flies the transport scene (lift the tube, move sideways) on the stand-in estimates for
+// `steps` control periods and logs every truth and estimate number.
+std::vector<double> flyTransport(std::uint64_t seed, int steps, std::vector<double>* estimates) {
+  WorldConfig config = sceneConfig("transport.yaml");
+  config.seed = seed;
+  ActorConfig wind;
+  wind.kind = ActorKind::kWind;
+  wind.target = "firefly2";
+  wind.profile.times = {0.0, 1.0};
+  wind.profile.values = {Eigen::Vector3d::Zero(), Eigen::Vector3d(0.5, 0.0, 0.0)};
+  wind.gust_noise = 0.3;
+  config.actors.push_back(wind);
+  MujocoWorld world(config);
+  std::vector<SimplePositionController> controllers(
+      2, SimplePositionController(world.nominalParameters().totalMass() + 0.185));
+  std::vector<double> log;
+  for (int k = 0; k < steps; ++k) {
+    for (int i = 0; i < 2; ++i) {
+      const StateEstimate& est = world.stateEstimate(i);
+      const double x0 = i == 0 ? -0.6 : 0.6;
+      const Eigen::Vector3d ref(x0 + 0.3 * std::min(1.0, world.time()), 0.0, 1.6);
+      world.setCommand(i, controllers[i].command(est, ref, Eigen::Vector3d::Zero()), est.stamp);
+      if (estimates) {
+        estimates->push_back(est.position.x());
+        estimates->push_back(est.orientation.z());
+        estimates->push_back(world.measuredRotorSpeeds(i).speeds[0]);
+      }
+    }
+    world.stepControlPeriod();
+    const GroundTruth& t = world.groundTruth();
+    log.push_back(t.time);
+    for (const VehicleTruth& v : t.vehicles) {
+      for (int j = 0; j < 3; ++j) {
+        log.push_back(v.state.position[j]);
+        log.push_back(v.state.velocity[j]);
+        log.push_back(v.external_wrench.force[j]);
+      }
+      log.push_back(v.state.orientation.w());
+      log.push_back(v.rotor_speeds[3]);
+    }
+    for (int j = 0; j < 3; ++j) log.push_back(t.payload.position[j]);
+    for (const WireTruth& w : t.wires) log.push_back(w.tension);
+  }
+  return log;
+}
+
+bool bitIdentical(const std::vector<double>& a, const std::vector<double>& b) {
+  return a.size() == b.size() && std::memcmp(a.data(), b.data(), a.size() * sizeof(double)) == 0;
+}
+
+TEST(Determinism, SameSeedSameRunBitForBit) {
+  std::vector<double> est_a, est_b;
+  const std::vector<double> a = flyTransport(7, 250, &est_a);
+  const std::vector<double> b = flyTransport(7, 250, &est_b);
+  EXPECT_TRUE(bitIdentical(a, b));
+  EXPECT_TRUE(bitIdentical(est_a, est_b));
+}
+
+TEST(Determinism, OtherSeedOtherNoise) {
+  std::vector<double> est_a, est_b;
+  const std::vector<double> a = flyTransport(7, 250, &est_a);
+  const std::vector<double> b = flyTransport(8, 250, &est_b);
+  ASSERT_EQ(est_a.size(), est_b.size());
+  int differing = 0;
+  for (std::size_t i = 0; i < est_a.size(); ++i) differing += est_a[i] != est_b[i];
+  EXPECT_GT(differing, static_cast<int>(est_a.size()) / 2);
+  EXPECT_FALSE(bitIdentical(a, b));
+}
+
+TEST(Determinism, TransportLiftsThePayload) {
+  // The log of the deterministic run is physics, not zeros: both wires taut, tube in the air.
+  WorldConfig config = sceneConfig("transport.yaml");
+  MujocoWorld world(config);
+  std::vector<SimplePositionController> controllers(
+      2, SimplePositionController(world.nominalParameters().totalMass() + 0.185));
+  for (int k = 0; k < 400; ++k) {
+    for (int i = 0; i < 2; ++i) {
+      const StateEstimate& est = world.stateEstimate(i);
+      const Eigen::Vector3d ref(i == 0 ? -0.6 : 0.6, 0.0, 1.6);
+      world.setCommand(i, controllers[i].command(est, ref, Eigen::Vector3d::Zero()), est.stamp);
+    }
+    world.stepControlPeriod();
+  }
+  const GroundTruth& t = world.groundTruth();
+  EXPECT_GT(t.payload.position.z(), 0.3);
+  double vertical = 0.0;
+  for (const VehicleTruth& v : t.vehicles) vertical += v.external_wrench.force.z();
+  // The vehicles carry the tube: their external vertical forces sum to its weight (hovering).
+  EXPECT_NEAR(vertical, -0.37 * 9.81, 0.1 * 0.37 * 9.81);
+  for (const WireTruth& w : t.wires) EXPECT_GT(w.tension, 0.5);
+}
+
+TEST(SceneGenerator, TransportNLoadsAndHovers) {
+  TransportSceneSpec spec;
+  spec.vehicle_count = 4;
+  spec.payload_mass = 1.2;
+  const std::string path = ::testing::TempDir() + "/transport_4.xml";
+  writeTransportScene(spec, testing::sourcePath("sim/models"), path);
+  WorldConfig config;
+  config.scene_file = path;
+  config.firefly_parameters_file = testing::sourcePath("config/firefly.yaml");
+  config.payload_body = "payload";
+  for (int i = 1; i <= 4; ++i) {
+    VehicleConfig v;
+    v.name = "firefly" + std::to_string(i);
+    config.vehicles.push_back(v);
+  }
+  MujocoWorld world(config);
+  EXPECT_EQ(world.vehicleCount(), 4);
+  EXPECT_EQ(world.groundTruth().wires.size(), 4u);
+  EXPECT_NEAR(
+      world.mujocoModel()->body_mass[mj_name2id(world.mujocoModel(), mjOBJ_BODY, "payload")], 1.2,
+      1e-12);
+  for (int k = 0; k < 50; ++k) {
+    for (int i = 0; i < 4; ++i) {
+      world.setCommand(i, AttitudeThrustCommand{0, 0, 0, 1.53 * 9.81}, world.time());
+    }
+    world.stepControlPeriod();
+  }
+  for (const VehicleTruth& v : world.groundTruth().vehicles) {
+    EXPECT_NEAR(v.state.position.z(), spec.vehicle_height, 1e-3);
+  }
+  spec.vehicle_count = 0;
+  EXPECT_THROW(transportSceneXml(spec, "."), std::invalid_argument);
+  spec.vehicle_count = 8;
+  spec.vehicle_circle_radius = 0.5;  // guards would overlap
+  EXPECT_THROW(transportSceneXml(spec, "."), std::invalid_argument);
+}
+
+}  // namespace
+}  // namespace passive_force_control::sim
