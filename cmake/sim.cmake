@@ -22,3 +22,5 @@ pfc_add_gtest(test_sim
           test/sim/test_determinism.cpp test/sim/test_bad_input.cpp
           test/sim/test_stand_ins.cpp
   LIBRARIES pfc_sim)
+
+pfc_add_benchmark(bench_world SOURCES benchmarks/bench_world.cpp LIBRARIES pfc_sim)
