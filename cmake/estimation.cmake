@@ -45,3 +45,7 @@ add_dependencies(pfc_force_estimator_nodelet ${PROJECT_NAME}_generate_messages_c
 install(TARGETS pfc_force_estimator_nodelet
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+
+pfc_add_rostest_gtest(test_force_estimator_rostest test/force_estimator.test
+  SOURCES test/estimation/force_estimator_rostest_node.cpp
+  LIBRARIES pfc_test_synthetic_flight)

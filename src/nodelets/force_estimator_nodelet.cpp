@@ -15,6 +15,7 @@
 #include <boost/make_shared.hpp>
 #include <cmath>
 #include <cstdint>
+#include <deque>
 #include <memory>
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
@@ -29,7 +30,8 @@
 namespace passive_force_control {
 
 namespace {
-constexpr double kThrottle = 2.0;  // s between repeats of one kind of log line
+constexpr double kThrottle = 2.0;              // s between repeats of one kind of log line
+constexpr std::size_t kDebugKeepAlive = 2000;  // wrench messages held for the zero-copy proof
 }  // namespace
 
 class ForceEstimatorNodelet : public nodelet::Nodelet {
@@ -183,6 +185,10 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
       const geometry_msgs::WrenchStamped::ConstPtr out = wrench;
       wrench_pub_.publish(out);
       if (publish_debug_addresses_) {
+        // Zero-copy proof (test only): the published object is kept alive, so no other object
+        // can take its address; a subscriber holding a pointer with this address holds it.
+        debug_keep_alive_.push_back(out);
+        if (debug_keep_alive_.size() > kDebugKeepAlive) debug_keep_alive_.pop_front();
         auto address = boost::make_shared<std_msgs::UInt64>();
         address->data = reinterpret_cast<std::uintptr_t>(out.get());
         address_pub_.publish(std_msgs::UInt64::ConstPtr(address));
@@ -353,6 +359,7 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
   double expected_rate_ = 100.0;
   bool publish_invalid_wrench_ = false;
   bool publish_debug_addresses_ = false;
+  std::deque<geometry_msgs::WrenchStamped::ConstPtr> debug_keep_alive_;
   ros::Publisher wrench_pub_, covariance_pub_, odometry_pub_, marker_pub_, status_pub_,
       address_pub_;
   ros::Subscriber rotor_sub_, odometry_sub_;
