@@ -15,6 +15,8 @@
     <headlight ambient="0.35 0.35 0.35" diffuse="0.6 0.6 0.6" specular="0.1 0.1 0.1"/>
   </visual>
   <asset>
+    <texture name="sky" type="skybox" builtin="gradient" rgb1="0.55 0.7 0.88" rgb2="0.96 0.97 0.99"
+             width="256" height="256"/>
     <texture name="grid" type="2d" builtin="checker" rgb1="0.82 0.84 0.86" rgb2="0.7 0.72 0.75"
              width="512" height="512"/>
     <material name="floor" texture="grid" texrepeat="10 10" reflectance="0.05"/>
