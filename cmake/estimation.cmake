@@ -49,3 +49,7 @@ install(TARGETS pfc_force_estimator_nodelet
 pfc_add_rostest_gtest(test_force_estimator_rostest test/force_estimator.test
   SOURCES test/estimation/force_estimator_rostest_node.cpp
   LIBRARIES pfc_test_synthetic_flight)
+
+pfc_add_rostest_gtest(test_force_estimator_zero_copy test/force_estimator_zero_copy.test
+  SOURCES test/estimation/force_estimator_zero_copy_node.cpp
+  LIBRARIES pfc_test_synthetic_flight)
