@@ -2,7 +2,10 @@
 
 #include <mujoco/mujoco.h>
 
+#include <unistd.h>
+
 #include <array>
+#include <atomic>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -12,6 +15,7 @@
 #include "passive_force_control/sim/estimator_stand_in.h"
 #include "passive_force_control/sim/noise_source.h"
 #include "passive_force_control/sim/rotor_forces.h"
+#include "passive_force_control/sim/scene_generator.h"
 
 namespace passive_force_control::sim {
 namespace {
@@ -75,6 +79,7 @@ class MujocoWorld::Impl {
   }
 
   void loadScene();
+  void loadSceneFile();
   void setUpVehicles();
   void applyOverrides();
   void setUpActors();
@@ -116,6 +121,32 @@ MujocoWorld::Impl::Impl(const WorldConfig& config) : config_(config) {
 }
 
 void MujocoWorld::Impl::loadScene() {
+  if (config_.generate_transport_scene) {
+    // Written to a private temporary file (MuJoCo loads from files), removed after loading.
+    static std::atomic<unsigned> counter{0};
+    const std::filesystem::path file =
+        std::filesystem::temp_directory_path() /
+        ("pfc_transport_" + std::to_string(config_.transport_scene.vehicle_count) + "_" +
+         std::to_string(::getpid()) + "_" + std::to_string(counter++) + ".xml");
+    try {
+      writeTransportScene(config_.transport_scene, config_.models_directory, file.string());
+    } catch (const std::exception& e) {
+      throw MujocoError(std::string("transport_n: ") + e.what());
+    }
+    config_.scene_file = file.string();
+    try {
+      loadSceneFile();
+    } catch (...) {
+      std::filesystem::remove(file);
+      throw;
+    }
+    std::filesystem::remove(file);
+    return;
+  }
+  loadSceneFile();
+}
+
+void MujocoWorld::Impl::loadSceneFile() {
   const std::string& path = config_.scene_file;
   if (!std::filesystem::is_regular_file(path)) {
     throw MujocoError("scene file '" + path + "' does not exist");

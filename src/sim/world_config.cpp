@@ -196,15 +196,48 @@ ActorConfig ActorConfig::fromYaml(const ParameterReader& r) {
 WorldConfig WorldConfig::fromYaml(const ParameterReader& root, const std::string& base_directory) {
   const ParameterReader r = root.has("world") ? root.child("world") : root;
   WorldConfig c;
-  c.scene_file = resolvePath(r.text("scene"), base_directory);
+  if (r.has("transport_n")) {
+    // Generated N-vehicle transport scene; vehicles default to firefly1..N.
+    const ParameterReader t = r.child("transport_n");
+    TransportSceneSpec& spec = c.transport_scene;
+    spec.vehicle_count = t.integer("vehicle_count");
+    spec.payload_radius = t.positive("payload_radius", spec.payload_radius);
+    spec.payload_mass = t.positive("payload_mass", spec.payload_mass);
+    spec.payload_thickness = t.positive("payload_thickness", spec.payload_thickness);
+    spec.wire_length = t.positive("wire_length", spec.wire_length);
+    spec.vehicle_circle_radius = t.nonNegative("vehicle_circle_radius", spec.vehicle_circle_radius);
+    spec.payload_height = t.number("payload_height", spec.payload_height);
+    spec.vehicle_height = t.number("vehicle_height", spec.vehicle_height);
+    try {
+      transportSceneXml(spec, "");  // validates the spec
+    } catch (const std::invalid_argument& e) {
+      throw ParameterError(t.fullKey("vehicle_count"), e.what());
+    }
+    if (r.has("scene")) {
+      throw ParameterError(r.fullKey("scene"), "give either scene or transport_n, not both");
+    }
+    c.generate_transport_scene = true;
+    c.models_directory = resolvePath(r.text("models_directory"), base_directory);
+    c.scene_file = "(generated transport_n)";
+    if (!r.has("vehicles")) {
+      for (int i = 1; i <= spec.vehicle_count; ++i) {
+        VehicleConfig v;
+        v.name = "firefly" + std::to_string(i);
+        c.vehicles.push_back(v);
+      }
+    }
+    if (!r.has("payload_body")) c.payload_body = "payload";
+  } else {
+    c.scene_file = resolvePath(r.text("scene"), base_directory);
+  }
   c.firefly_parameters_file = resolvePath(r.text("firefly_parameters"), base_directory);
   const int seed = r.integer("seed", 1);
   require(seed >= 0, r.fullKey("seed"), "must be >= 0");
   c.seed = static_cast<std::uint64_t>(seed);
-  c.payload_body = r.text("payload_body", "");
+  c.payload_body = r.text("payload_body", c.payload_body);
 
   const std::size_t vehicles = listSize(r, "vehicles");
-  require(vehicles > 0, r.fullKey("vehicles"), "needs at least one vehicle");
+  require(vehicles > 0 || !c.vehicles.empty(), r.fullKey("vehicles"), "needs at least one vehicle");
   for (std::size_t i = 0; i < vehicles; ++i) {
     const YAML::Node n = r.node()["vehicles"][i];
     VehicleConfig v;
@@ -257,6 +290,8 @@ WorldConfig WorldConfig::fromYamlFile(const std::string& path) {
 
 void WorldConfig::validate() const {
   require(!scene_file.empty(), "scene", "must name an MJCF file");
+  require(!generate_transport_scene || !models_directory.empty(), "models_directory",
+          "must name the directory of firefly.xml and common.xml");
   require(!firefly_parameters_file.empty(), "firefly_parameters", "must name a YAML file");
   require(!vehicles.empty(), "vehicles", "needs at least one vehicle");
   for (std::size_t i = 0; i < vehicles.size(); ++i) {

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cstring>
+#include <fstream>
 #include <vector>
 
 #include <mujoco/mujoco.h>
@@ -144,6 +145,28 @@ TEST(SceneGenerator, TransportNLoadsAndHovers) {
   spec.vehicle_count = 8;
   spec.vehicle_circle_radius = 0.5;  // guards would overlap
   EXPECT_THROW(transportSceneXml(spec, "."), std::invalid_argument);
+}
+
+TEST(SceneGenerator, TransportNFromYaml) {
+  MujocoWorld world(sceneConfig("transport_n.yaml"));
+  EXPECT_EQ(world.vehicleCount(), 4);
+  EXPECT_EQ(world.vehicleNames().back(), "firefly4");
+  EXPECT_TRUE(world.groundTruth().payload.present);
+  EXPECT_EQ(world.groundTruth().wires.size(), 4u);
+  EXPECT_NEAR(world.groundTruth().payload.position.z(), 0.02, 1e-3);
+
+  const std::string path = ::testing::TempDir() + "/transport_bad.yaml";
+  std::ofstream(path) << "world:\n  transport_n: {vehicle_count: 0}\n  models_directory: "
+                      << testing::sourcePath("sim/models")
+                      << "\n  firefly_parameters: " << testing::sourcePath("config/firefly.yaml")
+                      << "\n";
+  try {
+    WorldConfig::fromYamlFile(path);
+    ADD_FAILURE() << "vehicle_count 0 must be refused";
+  } catch (const ParameterError& e) {
+    EXPECT_NE(std::string(e.what()).find("world.transport_n.vehicle_count"), std::string::npos)
+        << e.what();
+  }
 }
 
 }  // namespace

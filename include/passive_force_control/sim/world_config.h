@@ -7,6 +7,7 @@
 
 #include "passive_force_control/model/firefly_parameters.h"
 #include "passive_force_control/model/parameter_reader.h"
+#include "passive_force_control/sim/scene_generator.h"
 
 namespace passive_force_control::sim {
 
@@ -117,6 +118,12 @@ struct WorldConfig {
   std::vector<ActorConfig> actors;
   std::vector<WireOverride> wire_overrides;
   std::vector<BodyMassOverride> mass_overrides;
+  /// Generated scene instead of scene_file (YAML key `transport_n`): the world writes the
+  /// MJCF of `transport_scene` to a temporary file next to nothing, including the models of
+  /// `models_directory` (YAML `models_directory`, default sim/models of the package).
+  bool generate_transport_scene = false;
+  TransportSceneSpec transport_scene;
+  std::string models_directory;
 
   /// Reads the `world:` mapping (or the root). Relative file paths are resolved against the
   /// directory of the YAML file. Every missing or impossible value is a ParameterError.
