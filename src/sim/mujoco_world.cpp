@@ -90,6 +90,7 @@ class MujocoWorld::Impl {
   void physicsStep();
   void refreshOutputs();
   void countWarnings();
+  void checkDivergence();
 
   CommandResult setCommand(int vehicle, const AttitudeThrustCommand& command, double stamp);
   void stepControlPeriod();
@@ -372,8 +373,23 @@ void MujocoWorld::Impl::physicsStep() {
     }
   }
   mj_step2(model_, data_);
+  checkDivergence();
   for (Vehicle& v : vehicles_) v.estimator.record(readState(v), data_->time);
   ++counters_.physics_steps;
+}
+
+void MujocoWorld::Impl::checkDivergence() {
+  // MuJoCo answers NaN/huge numbers in qpos/qvel/qacc by resetting mjData to the initial
+  // state and warning: a teleport no caller could trust. Stop loudly instead.
+  static constexpr std::array<std::pair<int, const char*>, 3> kBad{
+      {{mjWARN_BADQPOS, "qpos"}, {mjWARN_BADQVEL, "qvel"}, {mjWARN_BADQACC, "qacc"}}};
+  for (const auto& [warning, what] : kBad) {
+    if (data_->warning[warning].number > 0) {
+      countWarnings();
+      throw MujocoError("the simulation diverged near t = " + std::to_string(data_->time) +
+                        " s (bad " + what + ", MuJoCo reset its state); the world cannot go on");
+    }
+  }
 }
 
 void MujocoWorld::Impl::countWarnings() {
@@ -468,6 +484,7 @@ void MujocoWorld::Impl::stepControlPeriod() {
   // Outputs at exactly t_k: actors at t_k, then a forward pass for the constraint forces.
   applyActors(data_->time, false);
   mj_forward(model_, data_);
+  checkDivergence();
   refreshOutputs();
 }
 

@@ -194,6 +194,22 @@ TEST(BadInput, MujocoErrorsBecomeExceptions) {
       MujocoError);
 }
 
+TEST(BadInput, DivergenceStopsLoudlyInsteadOfTeleporting) {
+  WorldConfig config = sceneConfig("wall.yaml");
+  ActorConfig storm;
+  storm.kind = ActorKind::kWind;
+  storm.target = "firefly1";
+  storm.profile.times = {0.0, 0.05};
+  storm.profile.values = {Eigen::Vector3d::Zero(), Eigen::Vector3d(0.0, 0.0, 1e13)};
+  config.actors.push_back(storm);
+  MujocoWorld world(config);
+  const std::string e = errorOf<MujocoError>([&] {
+    for (int k = 0; k < 20; ++k) world.stepControlPeriod();
+  });
+  EXPECT_NE(e.find("diverged"), std::string::npos) << e;
+  EXPECT_GE(world.counters().mujoco_warnings, 1u);
+}
+
 TEST(Actors, WireLengthProfileReelsTheWire) {
   WorldConfig config = sceneConfig("hover_wire.yaml");
   config.actors.clear();
