@@ -68,6 +68,9 @@ if(TARGET pfc_sim)
     pfc_add_rostest_gtest(test_world_bridge test/world_bridge.test
       SOURCES test/bridge/test_world_bridge.cpp LIBRARIES pfc_model)
     add_dependencies(test_world_bridge pfc_world_nodelet pfc_hardware_bridge_nodelet)
+    pfc_add_rostest_gtest(test_world_bridge_bad_input test/world_bridge_bad_input.test
+      SOURCES test/bridge/test_world_bridge_bad_input.cpp LIBRARIES pfc_bridge pfc_model)
+    add_dependencies(test_world_bridge_bad_input pfc_world_nodelet pfc_hardware_bridge_nodelet)
   endif()
 else()
   message(STATUS "bridge: target pfc_sim not defined (sim component absent): pfc_world_nodelet skipped")

@@ -210,6 +210,9 @@ class MujocoWorldNodelet : public nodelet::Nodelet {
       stop(pfc_lcm::world_status_t::STOPPED_ERROR, std::string("world error: ") + e.what());
       return;
     }
+    if (!stopped_reason_.empty()) {
+      return;  // stopped loudly already
+    }
     if (running_) {
       stop(pfc_lcm::world_status_t::STOPPED_SHUTDOWN, "end_time reached");
     } else {
@@ -591,16 +594,17 @@ class MujocoWorldNodelet : public nodelet::Nodelet {
 
   /// Loud stop: never a silent hang.
   void stop(int8_t state, const std::string& why) {
+    publishStatus(state, why);
+    if (state == pfc_lcm::world_status_t::STOPPED_SHUTDOWN) {
+      NODELET_INFO("MujocoWorld: %s; %.2f s simulated, overall real_time_factor %.1f", why.c_str(),
+                   world_->time(), overallRealTimeFactor());
+      return;
+    }
     stopped_reason_ = why;
     NODELET_FATAL("MujocoWorld STOPPED at t = %.3f s (step %lu): %s", world_->time(),
                   static_cast<unsigned long>(world_->step()), why.c_str());
-    publishStatus(state, why);
-    if (state != pfc_lcm::world_status_t::STOPPED_SHUTDOWN) {
-      fail();
-    } else {
-      NODELET_INFO("MujocoWorld: %.2f s simulated, overall real_time_factor %.1f", world_->time(),
-                   overallRealTimeFactor());
-    }
+    updater_->force_update();
+    fail();
   }
 
   void fail() {

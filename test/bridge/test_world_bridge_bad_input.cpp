@@ -1,0 +1,319 @@
+// rostest node of test/world_bridge_bad_input.test: the test plays the world for the
+// HardwareBridge "alpha" and the vehicle for a MujocoWorld, and feeds them bad input.
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <gtest/gtest.h>
+#include <nav_msgs/Odometry.h>
+#include <nodelet/NodeletList.h>
+#include <nodelet/NodeletLoad.h>
+#include <ros/ros.h>
+#include <rosgraph_msgs/Log.h>
+
+#include <atomic>
+#include <cmath>
+#include <functional>
+#include <limits>
+#include <map>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "passive_force_control/AttitudeThrust.h"
+#include "passive_force_control/bridge/lcm_vehicle_link.h"
+#include "passive_force_control/bridge/lcm_world_server.h"
+#include "passive_force_control/model/firefly_parameters.h"
+
+namespace pfc = passive_force_control;
+namespace bridge = passive_force_control::bridge;
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// Waits (wall time, bounded) until `done`; the bound only limits how long a failure takes.
+bool waitFor(const std::function<bool()>& done, double limit_s = 10.0) {
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(limit_s);
+  while (ros::ok() && ros::WallTime::now() < deadline) {
+    if (done()) return true;
+    ros::WallDuration(0.01).sleep();
+  }
+  return done();
+}
+
+/// The ROS side of the bridge under test: odometry, diagnostics and /rosout.
+class RosSide {
+ public:
+  explicit RosSide(ros::NodeHandle& nh) {
+    odom_sub_ = nh.subscribe("/alpha/odometry", 100, &RosSide::onOdometry, this);
+    diag_sub_ = nh.subscribe("/diagnostics", 100, &RosSide::onDiagnostics, this);
+    log_sub_ = nh.subscribe("/rosout", 1000, &RosSide::onLog, this);
+    command_pub_ = nh.advertise<pfc::AttitudeThrust>("/alpha/command/attitude_thrust", 10);
+  }
+  void onOdometry(const nav_msgs::Odometry::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    odometry.push_back(*m);
+  }
+  void onDiagnostics(const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& s : m->status) {
+      if (s.name.find("LCM hardware link alpha") == std::string::npos) continue;
+      bridge_level = s.level;
+      bridge_message = s.message;
+      for (const auto& kv : s.values) bridge_values[kv.key] = kv.value;
+      ++bridge_reports;
+    }
+  }
+  void onLog(const rosgraph_msgs::Log::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex);
+    if (m->level >= rosgraph_msgs::Log::ERROR) logs.push_back(m->msg);
+  }
+  std::size_t odometryCount() {
+    std::lock_guard<std::mutex> lock(mutex);
+    return odometry.size();
+  }
+  long value(const std::string& key) {
+    std::lock_guard<std::mutex> lock(mutex);
+    auto it = bridge_values.find(key);
+    return it == bridge_values.end() ? -1 : std::stol(it->second);
+  }
+  bool logged(const std::string& needle) {
+    std::lock_guard<std::mutex> lock(mutex);
+    for (const auto& l : logs) {
+      if (l.find(needle) != std::string::npos) return true;
+    }
+    return false;
+  }
+  void sendCommand(double roll, double thrust, const ros::Time& stamp) {
+    pfc::AttitudeThrustPtr c(new pfc::AttitudeThrust);
+    c->header.stamp = stamp;
+    c->roll = roll;
+    c->thrust = thrust;
+    command_pub_.publish(pfc::AttitudeThrustConstPtr(c));
+  }
+
+  std::mutex mutex;
+  std::vector<nav_msgs::Odometry> odometry;
+  int bridge_level = -1;
+  std::string bridge_message;
+  std::map<std::string, std::string> bridge_values;
+  int bridge_reports = 0;
+  std::vector<std::string> logs;
+  ros::Subscriber odom_sub_, diag_sub_, log_sub_;
+  ros::Publisher command_pub_;
+};
+
+pfc_lcm::vehicle_state_t state(int64_t step) {
+  pfc_lcm::vehicle_state_t s{};
+  s.step = step;
+  s.stamp = 100.0 + 0.01 * step;
+  s.sent_time = s.stamp;
+  s.position[2] = 1.0;
+  // yaw +90 deg: body x = world y.
+  s.orientation[0] = std::sqrt(0.5);
+  s.orientation[3] = std::sqrt(0.5);
+  s.velocity[0] = 1.0;  // world x = body -y
+  s.angular_velocity[2] = 0.2;
+  return s;
+}
+
+class BridgeBadInput : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    ros::NodeHandle pnh("~");
+    url_a_ = pnh.param<std::string>("url_a", "");
+    ASSERT_FALSE(url_a_.empty());
+    bridge::WorldServerConfig wc;
+    wc.url = url_a_;
+    wc.vehicles = {"alpha"};
+    wc.limits = bridge::CommandLimits::forVehicle(pfc::model::FireflyParameters(), 0.6, 3.0);
+    world_ = std::make_unique<bridge::LcmWorldServer>(wc);
+    raw_ = std::make_unique<lcm::LCM>(url_a_);
+    ASSERT_TRUE(raw_->good());
+  }
+  std::string url_a_;
+  std::unique_ptr<bridge::LcmWorldServer> world_;
+  std::unique_ptr<lcm::LCM> raw_;
+};
+
+}  // namespace
+
+std::unique_ptr<RosSide> g_ros;
+
+TEST_F(BridgeBadInput, BodyTwistBadPacketsCommandsAndStaleStream) {
+  RosSide& ros_side = *g_ros;
+  ASSERT_TRUE(waitFor([&] {
+    return ros_side.odom_sub_.getNumPublishers() > 0 &&
+           ros_side.command_pub_.getNumSubscribers() > 0;
+  }));
+  // 1. A good state -> odometry with the twist in the body frame.
+  world_->openStep(0);
+  world_->publishState(0, state(0));
+  ASSERT_TRUE(waitFor([&] { return ros_side.odometryCount() == 1; }));
+  {
+    std::lock_guard<std::mutex> lock(ros_side.mutex);
+    const nav_msgs::Odometry& o = ros_side.odometry[0];
+    EXPECT_EQ(o.header.frame_id, "world");
+    EXPECT_EQ(o.child_frame_id, "alpha/base_link");
+    EXPECT_NEAR(o.header.stamp.toSec(), 100.0, 1e-9);
+    EXPECT_NEAR(o.twist.twist.linear.x, 0.0, 1e-9);
+    EXPECT_NEAR(o.twist.twist.linear.y, -1.0, 1e-9);
+    EXPECT_NEAR(o.twist.twist.angular.z, 0.2, 1e-12);
+    EXPECT_NEAR(o.pose.pose.orientation.z, std::sqrt(0.5), 1e-12);
+  }
+
+  // 2. Bad packets: truncated, garbage, NaN, non-unit quaternion -> no odometry, counted.
+  auto good = state(1);
+  good.seq = 1;
+  std::vector<uint8_t> buf(good.getEncodedSize());
+  good.encode(buf.data(), 0, static_cast<int>(buf.size()));
+  raw_->publish("alpha/state", buf.data(), static_cast<unsigned>(buf.size() - 3));
+  const uint8_t garbage[] = {0xde, 0xad, 0xbe, 0xef};
+  raw_->publish("alpha/state", garbage, sizeof(garbage));
+  auto nan_state = state(1);
+  nan_state.seq = 1;
+  nan_state.position[0] = kNaN;
+  raw_->publish("alpha/state", &nan_state);
+  auto bad_q = state(1);
+  bad_q.seq = 2;
+  bad_q.orientation[0] = 2.0;
+  raw_->publish("alpha/state", &bad_q);
+  ASSERT_TRUE(waitFor([&] {
+    return ros_side.value("state_malformed") >= 2 && ros_side.value("state_invalid") >= 2;
+  })) << "state_malformed "
+      << ros_side.value("state_malformed") << " state_invalid " << ros_side.value("state_invalid");
+  EXPECT_EQ(ros_side.odometryCount(), 1u);
+
+  // 3. Commands: out of range -> clamped, NaN -> answered as "no command"; both on step 0.
+  ros_side.sendCommand(2.0, 15.0, ros::Time(100.0));
+  ASSERT_TRUE(waitFor([&] {
+    world_->pollCommands(0.01);
+    return world_->answered(0);
+  }));
+  const auto clamped = world_->takeCommand(0);
+  ASSERT_TRUE(clamped);
+  EXPECT_EQ(clamped->step, 0);
+  EXPECT_DOUBLE_EQ(clamped->values.roll, 0.6);
+  world_->openStep(1);
+  world_->publishState(0, [] {
+    auto s = state(1);
+    return s;
+  }());
+  ASSERT_TRUE(waitFor([&] { return ros_side.odometryCount() == 2; }));
+  ros_side.sendCommand(kNaN, 15.0, ros::Time(100.01));
+  ASSERT_TRUE(waitFor([&] {
+    world_->pollCommands(0.01);
+    return world_->answered(0);
+  }));
+  EXPECT_FALSE(world_->takeCommand(0));
+  EXPECT_EQ(world_->counters(0).rejected, 1u);
+  ASSERT_TRUE(waitFor([&] {
+    return ros_side.value("commands_clamped") == 1 && ros_side.value("commands_rejected") == 1;
+  }));
+
+  // 4. Stale stream: no state for > 50 ms of wall time -> diagnostics ERROR, counted.
+  ASSERT_TRUE(waitFor([&] {
+    std::lock_guard<std::mutex> lock(ros_side.mutex);
+    return ros_side.bridge_message == "state stream stale";
+  })) << "last diagnostics: "
+      << ros_side.bridge_message;
+  EXPECT_GE(ros_side.value("stale_events"), 1);
+  EXPECT_TRUE(ros_side.logged("state stream stale"));
+  // ... and it recovers when states come back at 100 Hz.
+  int64_t step = 2;
+  ASSERT_TRUE(waitFor([&] {
+    world_->openStep(step);
+    world_->publishState(0, state(step));
+    ++step;
+    std::lock_guard<std::mutex> lock(ros_side.mutex);
+    return ros_side.bridge_reports > 0 && ros_side.bridge_message != "state stream stale";
+  })) << "last diagnostics: "
+      << ros_side.bridge_message;
+  EXPECT_GT(ros_side.odometryCount(), 3u);
+}
+
+/// The test is firefly1 of the MujocoWorld "silent_world": it answers 20 steps, then stops.
+class SilentVehicle : public bridge::VehicleLinkListener {
+ public:
+  void onState(const pfc_lcm::vehicle_state_t& s) override { last_step = s.step; }
+  void onRotorSpeeds(const pfc_lcm::rotor_speeds_t&) override {}
+  void onWorldStatus(const pfc_lcm::world_status_t& s) override {
+    if (s.state != pfc_lcm::world_status_t::RUNNING) {
+      stopped_state = s.state;
+      stopped_detail = s.detail;
+      stopped_step = s.step;
+    }
+  }
+  void onLinkProblem(bridge::LinkProblem, const std::string&) override {}
+  int64_t last_step = -1;
+  int stopped_state = -1;
+  std::string stopped_detail;
+  int64_t stopped_step = -1;
+};
+
+TEST(WorldBadInput, LockstepTimeoutStopsTheWorldLoudly) {
+  ros::NodeHandle pnh("~");
+  SilentVehicle listener;
+  bridge::VehicleLinkConfig vc;
+  vc.url = pnh.param<std::string>("url_b", "");
+  vc.vehicle = "firefly1";
+  vc.limits = bridge::CommandLimits::forVehicle(pfc::model::FireflyParameters(), 0.6, 3.0);
+  bridge::LcmVehicleLink link(vc, &listener);
+  const double hover = pfc::model::FireflyParameters().totalMass() * 9.81;
+  int64_t answered = -1;
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(60.0);
+  while (listener.stopped_state < 0 && ros::WallTime::now() < deadline) {
+    link.handle(0.01);
+    if (link.hasState() && link.latestStep() > answered && link.latestStep() < 20) {
+      answered = link.latestStep();
+      link.sendCommand({0.0, 0.0, 0.0, hover}, link.latestStateStamp());
+    }
+  }
+  EXPECT_EQ(answered, 19);
+  const int timeout_state = pfc_lcm::world_status_t::STOPPED_LOCKSTEP_TIMEOUT;
+  ASSERT_EQ(listener.stopped_state, timeout_state) << listener.stopped_detail;
+  EXPECT_EQ(listener.stopped_step, 20);
+  EXPECT_NE(listener.stopped_detail.find("firefly1"), std::string::npos) << listener.stopped_detail;
+  EXPECT_TRUE(waitFor([] { return g_ros->logged("MujocoWorld STOPPED"); }));
+}
+
+TEST(WorldBadInput, SceneThatDoesNotParseIsAClearError) {
+  // Loaded now (not by the launch file) so that this node hears its log line on /rosout.
+  ros::NodeHandle nh;
+  ros::NodeHandle pnh("~");
+  ros::param::set("/broken_world/world_config",
+                  std::string(PFC_SOURCE_DIR) + "/test/bridge/world_bad_scene.yaml");
+  ros::param::set("/broken_world/lcm_url", pnh.param<std::string>("url_b", ""));
+  ros::param::set("/broken_world/shutdown_on_failure", false);
+  ASSERT_TRUE(ros::service::waitForService("/broken_world_manager/load_nodelet", 20000));
+  nodelet::NodeletLoad load;
+  load.request.name = "/broken_world";
+  load.request.type = "passive_force_control/MujocoWorld";
+  EXPECT_TRUE(ros::service::call("/broken_world_manager/load_nodelet", load));
+  EXPECT_TRUE(waitFor(
+      [] { return g_ros->logged("MujocoWorld:") && g_ros->logged("the world does not start"); }));
+  bool names_file = false;
+  {
+    std::lock_guard<std::mutex> lock(g_ros->mutex);
+    for (const auto& l : g_ros->logs) {
+      names_file |= l.find("the world does not start") != std::string::npos &&
+                    l.find("bad_scene.xml") != std::string::npos;
+    }
+  }
+  EXPECT_TRUE(names_file) << "the error names the scene file";
+  // The manager that loaded it is still alive (no crash) and answers.
+  ros::WallDuration(0.5).sleep();
+  nodelet::NodeletList list;
+  EXPECT_TRUE(ros::service::call("/broken_world_manager/list", list));
+}
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "test_world_bridge_bad_input");
+  ros::NodeHandle nh;
+  g_ros = std::make_unique<RosSide>(nh);
+  ros::AsyncSpinner spinner(2);
+  spinner.start();
+  const int result = RUN_ALL_TESTS();
+  spinner.stop();
+  g_ros.reset();
+  return result;
+}
