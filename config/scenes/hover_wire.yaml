@@ -14,10 +14,13 @@ world:
   wires:
     - {name: wire, length: 1.3}
   actors:
-    # The hand pulls down (z), then sideways in x and y, then lets the wire go slack again.
+    # The wire (1.3 m) is taut when the hand is 1.3 m from the vehicle's bottom (z = 1.55):
+    # the hand pulls down (z), then sideways in x and y, a few cm past taut each time, then
+    # lets the wire go slack again. The force follows from the wire's and the flight
+    # controller's stiffness: read it from the ground truth.
     - kind: hand
       target: hand
       profile:
         times:  [0.0, 3.0, 5.0, 8.0, 10.0, 13.0, 15.0, 18.0, 20.0]
-        values: [[0, 0, 0.30], [0, 0, 0.30], [0, 0, 0.15], [0, 0, 0.15], [0.6, 0, 0.35],
-                 [0.6, 0, 0.35], [0, 0.6, 0.35], [0, 0.6, 0.35], [0, 0, 0.30]]
+        values: [[0, 0, 0.30], [0, 0, 0.30], [0, 0, 0.22], [0, 0, 0.22], [0.45, 0, 0.30],
+                 [0.45, 0, 0.30], [0, 0.45, 0.30], [0, 0.45, 0.30], [0, 0, 0.30]]

@@ -318,6 +318,10 @@ void WorldConfig::validate() const {
   require(nonneg(estimator.latency) && estimator.latency <= 1.0, "estimator.latency",
           "must be in [0, 1] s");
   autopilot.validate();
+  // Commands carry the stamp of the estimate they answer; with the estimate's latency plus one
+  // control period beyond the failsafe timeout, every command would arrive stale.
+  require(estimator.latency + 0.01 < autopilot.failsafe_timeout, "estimator.latency",
+          "plus the 10 ms control period must stay below autopilot.failsafe_timeout");
   for (std::size_t i = 0; i < actors.size(); ++i) {
     require(!actors[i].target.empty(), "actors[" + std::to_string(i) + "].target",
             "must not be empty");

@@ -139,6 +139,23 @@ TEST(Autopilot, FailsafeHoldsLevelThenDescendsSlowly) {
   EXPECT_EQ(world.autopilotMode(0), AutopilotMode::kNormal);
 }
 
+TEST(Autopilot, LatentViEstimatesDoNotTripTheFailsafe) {
+  // Lockstep with VI: every command answers an estimate 15 ms old and is stamped with it.
+  WorldConfig config = sceneConfig("transport.yaml");
+  MujocoWorld world(config);
+  const double weight = world.nominalParameters().totalMass() * 9.81;
+  for (int k = 0; k < 300; ++k) {
+    for (int i = 0; i < world.vehicleCount(); ++i) {
+      const StateEstimate& e = world.stateEstimate(i);
+      EXPECT_EQ(world.setCommand(i, {0, 0, 0, weight}, e.stamp), CommandResult::kAccepted);
+    }
+    world.stepControlPeriod();
+  }
+  EXPECT_NEAR(world.time() - world.stateEstimate(0).stamp, 0.015, 1e-9);
+  EXPECT_EQ(world.counters().failsafe_activations, 0u);
+  EXPECT_EQ(world.autopilotMode(1), AutopilotMode::kNormal);
+}
+
 TEST(Autopilot, DisarmedVehicleStaysOnTheGround) {
   WorldConfig config = sceneConfig("wall.yaml");
   config.vehicles[0].airborne = false;

@@ -163,6 +163,9 @@ TEST(BadInput, ImpossibleParametersNameTheirKey) {
                              "target: w, profile: {times: [0], values: [-1]}}\n")
                 .find("wire lengths"),
             std::string::npos);
+  EXPECT_NE(yamlError(base + "  vehicles: [firefly1]\n  estimator: {type: vi, latency: 0.045}\n")
+                .find("failsafe_timeout"),
+            std::string::npos);
   EXPECT_NE(yamlError("world: [1, 2\n").find("does not parse"), std::string::npos);
   // Actors whose target the scene does not have.
   WorldConfig config = sceneConfig("hover_wire.yaml");
