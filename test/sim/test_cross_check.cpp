@@ -100,6 +100,47 @@ TEST_F(CrossCheck, MujocoAccelerationsMatchModelLibrary) {
   }
 }
 
+// The small terms (gyroscopic torque ~1e-3 N m, rotor drag ~0.3 N) vanish in a 1 % bound on
+// the total; with unbalanced spin directions and fast flight they must agree to round-off.
+TEST_F(CrossCheck, SmallTermsAgreeToRoundOff) {
+  const model::FireflyDynamics dynamics(params_);
+  const RotorForces forces(params_);
+  const int dof = m_->jnt_dofadr[m_->body_jntadr[body_]];
+  const int qadr = m_->jnt_qposadr[m_->body_jntadr[body_]];
+  model::RigidBodyState s;
+  s.position = Eigen::Vector3d(0.0, 0.0, 3.0);
+  s.velocity = Eigen::Vector3d(4.0, -3.0, 0.5);
+  s.orientation = Eigen::Quaterniond(Eigen::AngleAxisd(0.4, Eigen::Vector3d(1, 2, 3).normalized()));
+  s.angular_velocity = Eigen::Vector3d(2.0, -1.5, 0.2);
+  model::RotorVector n;
+  n << 800, 300, 800, 300, 800, 300;  // Omega_r = 1500 rad/s
+  mj_resetData(m_, d_);
+  for (int k = 0; k < 3; ++k) d_->qpos[qadr + k] = s.position[k];
+  d_->qpos[qadr + 3] = s.orientation.w();
+  d_->qpos[qadr + 4] = s.orientation.x();
+  d_->qpos[qadr + 5] = s.orientation.y();
+  d_->qpos[qadr + 6] = s.orientation.z();
+  for (int k = 0; k < 3; ++k) {
+    d_->qvel[dof + k] = s.velocity[k];
+    d_->qvel[dof + 3 + k] = s.angular_velocity[k];
+  }
+  const Eigen::Matrix3d r = s.orientation.toRotationMatrix();
+  const BodyWrench w = forces.wrench(r.transpose() * s.velocity, s.angular_velocity, n);
+  for (int k = 0; k < 3; ++k) {
+    d_->xfrc_applied[6 * body_ + k] = (r * w.force)[k];
+    d_->xfrc_applied[6 * body_ + 3 + k] = (r * w.torque)[k];
+  }
+  mj_forward(m_, d_);
+  const model::StateDerivative ref = dynamics.derivative(s, n, model::ExternalWrench{});
+  const Eigen::Vector3d gyro_effect =
+      params_.inertia.cwiseInverse().cwiseProduct(dynamics.gyroscopicTorque(s.angular_velocity, n));
+  ASSERT_GT(gyro_effect.norm(), 0.05);  // the term under test is far above the tolerance
+  for (int k = 0; k < 3; ++k) {
+    EXPECT_NEAR(d_->qacc[dof + k], ref.linear_acceleration[k], 1e-7);
+    EXPECT_NEAR(d_->qacc[dof + 3 + k], ref.angular_acceleration[k], 1e-7);
+  }
+}
+
 TEST(PhysicalInertia, PublishedFireflyInertiaIsMadePhysical) {
   const Eigen::Vector3d j = physicalInertia(Eigen::Vector3d(0.0347563, 0.0458929, 0.0977));
   EXPECT_DOUBLE_EQ(j.x(), 0.0347563);
