@@ -248,12 +248,14 @@ void UsqueForceEstimator::predict(double dt, const model::RotorVector& rotor_spe
   ErrorVector mean = weight_mean_0_ * sigma_errors_.col(0);
   for (int j = 1; j < kSigmaCount; ++j) mean += weight_i_ * sigma_errors_.col(j);
 
-  Covariance p = Covariance::Zero();
-  for (int j = 0; j < kSigmaCount; ++j) {
-    const ErrorVector d = sigma_errors_.col(j) - mean;
-    p.noalias() += (j == 0 ? weight_cov_0_ : weight_i_) * d * d.transpose();
-  }
-  p.diagonal() += dt * process_noise_density_;  // Q_k = diag(q) dt
+  // P = sum_j W_j (chi_j - mean)(chi_j - mean)' as one product of the deviation matrix.
+  sigma_errors_.colwise() -= mean;
+  weighted_deviations_.col(0) = weight_cov_0_ * sigma_errors_.col(0);
+  weighted_deviations_.rightCols<kSigmaCount - 1>() =
+      weight_i_ * sigma_errors_.rightCols<kSigmaCount - 1>();
+  Covariance p;
+  p.noalias() = weighted_deviations_.lazyProduct(sigma_errors_.transpose());  // small: no GEMM
+  p.diagonal() += dt * process_noise_density_;                                // Q_k = diag(q) dt
   covariance_ = 0.5 * (p + p.transpose());
 
   body_.position = mean.segment<3>(kPosition);
@@ -292,11 +294,15 @@ void UsqueForceEstimator::update(const OdometryMeasurement& m) {
       s_llt.solve(covariance_.topRows<kMeasurementDim>());
   const Eigen::Matrix<double, kErrorDim, kMeasurementDim> gain = gain_t.transpose();
 
-  // Eq. 19, Joseph form: P = (I - K H) P (I - K H)' + K R K'.
-  Covariance i_kh = Covariance::Identity();
-  i_kh.leftCols<kMeasurementDim>() -= gain;
-  Covariance p = i_kh * covariance_ * i_kh.transpose();
-  p.noalias() += gain * measurement_variance_.asDiagonal() * gain_t;
+  // Eq. 19, Joseph form: P = (I - K H) P (I - K H)' + K R K', with H = [I_12 0] exploited:
+  // A = (I - K H) P = P - K P_top, then A (I - K H)' = A - A_left K'.
+  Covariance i_kh_p = covariance_;
+  i_kh_p.noalias() -= gain.lazyProduct(covariance_.topRows<kMeasurementDim>());
+  Covariance p = i_kh_p;
+  p.noalias() -= i_kh_p.leftCols<kMeasurementDim>().lazyProduct(gain_t);
+  const Eigen::Matrix<double, kErrorDim, kMeasurementDim> gain_r =
+      gain * measurement_variance_.asDiagonal();
+  p.noalias() += gain_r.lazyProduct(gain_t);
   covariance_ = 0.5 * (p + p.transpose());
 
   // Eq. 20.

@@ -114,6 +114,7 @@ class UsqueForceEstimator {
   Eigen::LLT<Covariance> llt_;
   Covariance sqrt_covariance_ = Covariance::Zero();
   Eigen::Matrix<double, kErrorDim, kSigmaCount> sigma_errors_;
+  Eigen::Matrix<double, kErrorDim, kSigmaCount> weighted_deviations_;
   std::array<Eigen::Quaterniond, kSigmaCount> sigma_orientations_;
 
   EstimatorCounters counters_;
