@@ -119,8 +119,8 @@ struct WorldConfig {
   std::vector<WireOverride> wire_overrides;
   std::vector<BodyMassOverride> mass_overrides;
   /// Generated scene instead of scene_file (YAML key `transport_n`): the world writes the
-  /// MJCF of `transport_scene` to a temporary file next to nothing, including the models of
-  /// `models_directory` (YAML `models_directory`, default sim/models of the package).
+  /// MJCF of `transport_scene` to a temporary file (removed after loading) that includes
+  /// firefly.xml and common.xml from `models_directory` (YAML key `models_directory`).
   bool generate_transport_scene = false;
   TransportSceneSpec transport_scene;
   std::string models_directory;
