@@ -53,3 +53,6 @@ pfc_add_rostest_gtest(test_force_estimator_rostest test/force_estimator.test
 pfc_add_rostest_gtest(test_force_estimator_zero_copy test/force_estimator_zero_copy.test
   SOURCES test/estimation/force_estimator_zero_copy_node.cpp
   LIBRARIES pfc_test_synthetic_flight)
+
+pfc_add_rostest_gtest(test_force_estimator_bad_config test/force_estimator_bad_config.test
+  SOURCES test/estimation/force_estimator_bad_config_node.cpp)

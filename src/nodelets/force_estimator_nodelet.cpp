@@ -76,6 +76,7 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
       // Refused at load: nothing is subscribed or advertised, the diagnostics say why.
       NODELET_FATAL("ForceEstimator %s: configuration refused: %s", mav_.c_str(),
                     config_error_.c_str());
+      updater_->force_update();
       return;
     }
 

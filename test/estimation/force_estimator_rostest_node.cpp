@@ -8,6 +8,7 @@
 #include <nav_msgs/Odometry.h>
 #include <ros/ros.h>
 
+#include <diagnostic_msgs/DiagnosticArray.h>
 #include <geometry_msgs/WrenchStamped.h>
 
 #include <boost/make_shared.hpp>
@@ -43,6 +44,9 @@ struct Received {
   std::map<std::int64_t, std::array<double, 16>> covariance;
   ForceEstimatorStatus last_status;
   int status_count = 0;
+  std::map<std::string, std::string> diagnostics;  // key -> value of our latest entry
+  std::uint8_t diagnostics_level = 255;
+  ros::WallTime diagnostics_time;
 };
 
 // The conversion the nodelet does: message fields -> core measurement.
@@ -114,6 +118,18 @@ TEST(ForceEstimatorNodelet, ConvergesToTheKnownForceAndEqualsTheCoreLibrary) {
       nh.subscribe<WrenchCovarianceStamped>("external_wrench_covariance", 1000, on_covariance);
   ros::Subscriber s3 =
       nh.subscribe<ForceEstimatorStatus>("force_estimator_status", 1000, on_status);
+  auto on_diagnostics = [&rx](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(rx.mutex);
+    for (const auto& status : m->status) {
+      if (status.name.find("force estimator") == std::string::npos) continue;
+      rx.diagnostics.clear();
+      for (const auto& kv : status.values) rx.diagnostics[kv.key] = kv.value;
+      rx.diagnostics_level = status.level;
+      rx.diagnostics_time = ros::WallTime::now();
+    }
+  };
+  ros::Subscriber s4 =
+      nh.subscribe<diagnostic_msgs::DiagnosticArray>("/diagnostics", 100, on_diagnostics);
   ros::Publisher odometry_pub = nh.advertise<nav_msgs::Odometry>("odometry", 100);
   ros::Publisher rotor_pub = nh.advertise<RotorSpeeds>("rotor_speeds", 100);
   ros::AsyncSpinner spinner(2);
@@ -188,7 +204,27 @@ TEST(ForceEstimatorNodelet, ConvergesToTheKnownForceAndEqualsTheCoreLibrary) {
   }
   ros::WallDuration(0.2).sleep();
 
+  // One more diagnostics period so that the report includes the whole flight.
+  const ros::WallTime flight_end = ros::WallTime::now();
+  const ros::WallTime diagnostics_deadline = flight_end + ros::WallDuration(3.0);
+  while (ros::WallTime::now() < diagnostics_deadline) {
+    {
+      std::lock_guard<std::mutex> lock(rx.mutex);
+      if (rx.diagnostics_time > flight_end) break;
+    }
+    ros::WallDuration(0.05).sleep();
+  }
+
   std::lock_guard<std::mutex> lock(rx.mutex);
+  // Diagnostics: counters of what was refused, validity.
+  ASSERT_FALSE(rx.diagnostics.empty()) << "no force estimator entry on /diagnostics";
+  EXPECT_EQ(rx.diagnostics["odometry rejected: NaN/Inf"], "1");
+  EXPECT_EQ(rx.diagnostics["rotor_speeds rejected: size"], "1");
+  EXPECT_EQ(rx.diagnostics["validity"], "valid");
+  EXPECT_EQ(rx.diagnostics["cholesky failures"], "0");
+  EXPECT_EQ(rx.diagnostics.count("odometry rate [Hz]"), 1u);
+  EXPECT_NE(rx.diagnostics_level, diagnostic_msgs::DiagnosticStatus::ERROR);
+
   // (2) The wrapper adds no math: identical numbers for identical messages.
   ASSERT_GT(expected_wrench.size(), 500u);
   EXPECT_GE(rx.wrench.size(), expected_wrench.size() * 95 / 100) << "wrench messages lost";

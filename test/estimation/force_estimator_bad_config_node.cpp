@@ -1,0 +1,97 @@
+// rostest: the ForceEstimator nodelet, loaded by a real nodelet::Loader in this process, refuses
+// an impossible configuration at load: diagnostics ERROR naming the key, nothing advertised.
+
+#include <diagnostic_msgs/DiagnosticArray.h>
+#include <gtest/gtest.h>
+#include <nodelet/loader.h>
+#include <ros/ros.h>
+
+#include <mutex>
+#include <string>
+
+namespace {
+
+struct Report {
+  std::mutex mutex;
+  bool seen = false;
+  std::uint8_t level = 0;
+  std::string message, error;
+};
+
+void expectRefused(const std::string& config, const std::string& vehicle,
+                   const std::string& expected_in_error) {
+  ros::NodeHandle nh;
+  const std::string name = ros::names::resolve("refusing_estimator");
+  ros::param::del(name);
+  if (!config.empty()) ros::param::set(name + "/config_file", config);
+  if (!vehicle.empty()) ros::param::set(name + "/vehicle_config", vehicle);
+  Report report;
+  ros::Subscriber sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
+      "/diagnostics", 100, [&report](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
+        std::lock_guard<std::mutex> lock(report.mutex);
+        for (const auto& s : m->status) {
+          if (s.name.find("force estimator") == std::string::npos) continue;
+          if (s.message == "Node starting up") continue;  // the updater's first report
+          report.seen = true;
+          report.level = s.level;
+          report.message = s.message;
+          for (const auto& kv : s.values) {
+            if (kv.key == "error") report.error = kv.value;
+          }
+        }
+      });
+  ros::AsyncSpinner spinner(1);
+  spinner.start();
+  nodelet::Loader manager(false);
+  ASSERT_TRUE(manager.load(name, "passive_force_control/ForceEstimator", nodelet::M_string(),
+                           nodelet::V_string()));
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(5.0);
+  while (ros::WallTime::now() < deadline) {
+    {
+      std::lock_guard<std::mutex> lock(report.mutex);
+      if (report.seen) break;
+    }
+    ros::WallDuration(0.05).sleep();
+  }
+  {
+    std::lock_guard<std::mutex> lock(report.mutex);
+    ASSERT_TRUE(report.seen);
+    EXPECT_EQ(report.level, diagnostic_msgs::DiagnosticStatus::ERROR);
+    EXPECT_EQ(report.message, "configuration refused");
+    EXPECT_NE(report.error.find(expected_in_error), std::string::npos) << report.error;
+  }
+  // Nothing was advertised: a refused estimator publishes no wrench.
+  ros::master::V_TopicInfo topics;
+  ASSERT_TRUE(ros::master::getTopics(topics));
+  for (const auto& t : topics) {
+    EXPECT_EQ(t.name.find("external_wrench"), std::string::npos) << t.name;
+  }
+  spinner.stop();
+  manager.clear();
+}
+
+TEST(ForceEstimatorBadConfig, NegativeVarianceIsRefusedWithTheKeyNamed) {
+  const std::string root(PFC_SOURCE_DIR);
+  expectRefused(root + "/test/estimation/config/impossible_force_estimator.yaml",
+                root + "/config/firefly.yaml", "force_estimator.process_noise_density.force");
+}
+
+TEST(ForceEstimatorBadConfig, MissingConfigFileParameterIsRefused) {
+  const std::string root(PFC_SOURCE_DIR);
+  expectRefused("", root + "/config/firefly.yaml", "~config_file");
+}
+
+TEST(ForceEstimatorBadConfig, UnreadableVehicleConfigIsRefused) {
+  const std::string root(PFC_SOURCE_DIR);
+  expectRefused(root + "/config/force_estimator.yaml", root + "/does/not/exist.yaml",
+                "does/not/exist.yaml");
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  testing::InitGoogleTest(&argc, argv);
+  ros::init(argc, argv, "force_estimator_bad_config");
+  ros::NodeHandle nh;
+  return RUN_ALL_TESTS();
+}
