@@ -19,6 +19,7 @@
   <build_depend>lcm</build_depend>
   <build_export_depend>eigen</build_export_depend>
   <exec_depend>message_runtime</exec_depend>
+  <exec_depend>rviz</exec_depend>
 
   <depend>roscpp</depend>
   <depend>nodelet</depend>

@@ -9,7 +9,8 @@ pkg_check_modules(LCM REQUIRED IMPORTED_TARGET lcm)
 find_program(LCM_GEN_EXECUTABLE lcm-gen REQUIRED)
 
 file(GLOB PFC_LCM_FILES CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/msg/*.lcm)
-set(PFC_LCM_INCLUDE_DIR ${CMAKE_BINARY_DIR}/lcm_gen/include)
+# Next to the generated ROS message headers (devel space of this build tree).
+set(PFC_LCM_INCLUDE_DIR ${CATKIN_DEVEL_PREFIX}/${CATKIN_GLOBAL_INCLUDE_DESTINATION})
 set(PFC_LCM_HEADERS "")
 foreach(lcm_file ${PFC_LCM_FILES})
   # One .lcm file may define several structs (ground_truth_t.lcm also defines vehicle_truth_t).
@@ -29,7 +30,8 @@ foreach(lcm_file ${PFC_LCM_FILES})
 endforeach()
 add_custom_target(pfc_lcm_generate DEPENDS ${PFC_LCM_HEADERS})
 add_library(pfc_lcm_types INTERFACE)
-target_include_directories(pfc_lcm_types INTERFACE ${PFC_LCM_INCLUDE_DIR})
+# PFC_LCM_INCLUDE_DIR is the devel space's include dir, which catkin's message generation already
+# puts on every target's include path; this target carries the generation step and LCM itself.
 target_link_libraries(pfc_lcm_types INTERFACE PkgConfig::LCM)
 add_dependencies(pfc_lcm_types pfc_lcm_generate)
 
@@ -37,18 +39,18 @@ add_dependencies(pfc_lcm_types pfc_lcm_generate)
 add_library(pfc_bridge
   src/bridge/lcm_channels.cpp
   src/bridge/lcm_decode.cpp
-  src/bridge/message_checks.cpp
-  src/bridge/sequence_tracker.cpp
   src/bridge/lcm_poll.cpp
   src/bridge/lcm_vehicle_link.cpp
-  src/bridge/lcm_world_server.cpp)
-target_include_directories(pfc_bridge PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+  src/bridge/lcm_world_server.cpp
+  src/bridge/message_checks.cpp
+  src/bridge/sequence_tracker.cpp)
+target_include_directories(pfc_bridge PUBLIC include)
 target_link_libraries(pfc_bridge PUBLIC pfc_lcm_types pfc_model)
 add_dependencies(pfc_bridge pfc_lcm_generate)
 
 pfc_add_gtest(test_bridge_link
-  SOURCES test/bridge/test_lcm_decode.cpp test/bridge/test_message_checks.cpp
-          test/bridge/test_sequence_tracker.cpp test/bridge/test_lcm_link.cpp
+  SOURCES test/bridge/test_lcm_decode.cpp test/bridge/test_lcm_link.cpp
+          test/bridge/test_message_checks.cpp test/bridge/test_sequence_tracker.cpp
   LIBRARIES pfc_bridge)
 
 # --- vehicle side nodelet ---------------------------------------------------------------------
@@ -81,3 +83,4 @@ install(TARGETS ${PFC_BRIDGE_TARGETS}
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY ${PFC_LCM_INCLUDE_DIR}/pfc_lcm DESTINATION ${CATKIN_GLOBAL_INCLUDE_DESTINATION})
