@@ -109,13 +109,16 @@ TEST_P(StepResponse, StepsOnEachAxisWithinTenPercentIn300msAndLowSteadyStateRms)
     // Rising edge: within 10 % after at most 0.3 s, and stays there on average.
     const double rise = test::settlingStart(samples, s.axis, s.start, s.end, band);
     EXPECT_LE(rise, kRiseLimit);
-    EXPECT_NEAR(test::meanEstimate(samples, s.axis, s.start + kRiseLimit, s.start + 0.4), s.value,
-                band);
+    EXPECT_NEAR(
+        test::meanEstimate(samples, s.axis, s.start + kRiseLimit, s.start + kRiseLimit + kWindow),
+        s.value, band);
     EXPECT_NEAR(test::meanEstimate(samples, s.axis, s.start + kRiseLimit, s.end), s.value, band);
     // Falling edge back to zero, same requirement.
     const double fall = test::settlingStart(samples, s.axis, s.end, s.end + 2.0, band);
     EXPECT_LE(fall, kRiseLimit);
-    EXPECT_NEAR(test::meanEstimate(samples, s.axis, s.end + kRiseLimit, s.end + 0.4), 0.0, band);
+    EXPECT_NEAR(
+        test::meanEstimate(samples, s.axis, s.end + kRiseLimit, s.end + kRiseLimit + kWindow), 0.0,
+        band);
     std::printf("[%s] axis %d: rise %.3f s, fall %.3f s\n", name(c).c_str(), s.axis, rise, fall);
   }
   const auto windows = steadyWindows();
