@@ -66,6 +66,8 @@ if(TARGET pfc_sim)
   target_link_libraries(pfc_world_nodelet pfc_bridge pfc_sim ${catkin_LIBRARIES})
   add_dependencies(pfc_world_nodelet ${PROJECT_NAME}_generate_messages_cpp)
   list(APPEND PFC_BRIDGE_TARGETS pfc_world_nodelet)
+  pfc_add_gtest(test_world_lockstep SOURCES test/bridge/test_world_lockstep.cpp
+    LIBRARIES pfc_bridge pfc_sim)
   pfc_add_benchmark(bench_bridge SOURCES test/bridge/bench_bridge.cpp LIBRARIES pfc_bridge pfc_sim)
   if(CATKIN_ENABLE_TESTING)
     pfc_add_rostest_gtest(test_world_bridge test/world_bridge.test
