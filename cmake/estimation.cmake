@@ -1,12 +1,12 @@
 # USQUE UKF external force and torque estimator (issue 3): core library, nodelet, tests, bench.
 
 add_library(pfc_estimation
+  src/estimation/estimator_status.cpp
   src/estimation/force_estimator_parameters.cpp
   src/estimation/input_checker.cpp
-  src/estimation/estimator_status.cpp
   src/estimation/odometry_measurement.cpp
   src/estimation/usque_force_estimator.cpp)
-target_include_directories(pfc_estimation PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+# Include paths (include/, Eigen) come with pfc_model.
 target_link_libraries(pfc_estimation PUBLIC pfc_model)
 
 install(TARGETS pfc_estimation
@@ -17,8 +17,8 @@ install(TARGETS pfc_estimation
 if(CATKIN_ENABLE_TESTING)
   # Synthetic flights (model library + test-side controller) shared by the gtests and rostests.
   add_library(pfc_test_synthetic_flight STATIC
-    test/estimation/synthetic_flight.cpp
-    test/estimation/flight_evaluation.cpp)
+    test/estimation/flight_evaluation.cpp
+    test/estimation/synthetic_flight.cpp)
   target_link_libraries(pfc_test_synthetic_flight PUBLIC pfc_estimation)
   target_include_directories(pfc_test_synthetic_flight PUBLIC test/estimation)
 endif()
