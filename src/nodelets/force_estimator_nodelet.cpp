@@ -155,7 +155,12 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
                             mav_.c_str(), estimation::toString(verdict), t);
       return;
     }
-    if (!estimator_->initialized() || estimator_->time() != t) return;  // not fused
+    if (!estimator_->initialized()) {
+      NODELET_WARN_THROTTLE(kThrottle, "ForceEstimator %s: odometry without rotor_speeds yet",
+                            mav_.c_str());
+      return;
+    }
+    if (estimator_->time() != t) return;  // not fused
     const estimation::EstimateValidity now = estimator_->validity();
     if (now != before) {
       if (now == estimation::EstimateValidity::kValid) {
