@@ -43,7 +43,8 @@ add_library(pfc_bridge
   src/bridge/lcm_vehicle_link.cpp
   src/bridge/lcm_world_server.cpp
   src/bridge/message_checks.cpp
-  src/bridge/sequence_tracker.cpp)
+  src/bridge/sequence_tracker.cpp
+  src/bridge/stream_order.cpp)
 target_include_directories(pfc_bridge PUBLIC include)
 target_link_libraries(pfc_bridge PUBLIC pfc_lcm_types pfc_model)
 add_dependencies(pfc_bridge pfc_lcm_generate)
@@ -51,6 +52,7 @@ add_dependencies(pfc_bridge pfc_lcm_generate)
 pfc_add_gtest(test_bridge_link
   SOURCES test/bridge/test_lcm_decode.cpp test/bridge/test_lcm_link.cpp
           test/bridge/test_message_checks.cpp test/bridge/test_sequence_tracker.cpp
+          test/bridge/test_stream_order.cpp
   LIBRARIES pfc_bridge)
 
 # --- vehicle side nodelet ---------------------------------------------------------------------

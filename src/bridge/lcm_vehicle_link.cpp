@@ -9,8 +9,8 @@
 namespace passive_force_control::bridge {
 
 struct LcmVehicleLink::AtomicCounters {
-  std::atomic<uint64_t> states{0}, states_resent{0}, state_malformed{0}, state_invalid{0},
-      state_out_of_order{0};
+  std::atomic<uint64_t> states{0}, states_resent{0}, state_resyncs{0}, state_malformed{0},
+      state_invalid{0}, state_out_of_order{0};
   std::atomic<uint64_t> rotor_speeds{0}, rotor_speeds_malformed{0}, rotor_speeds_invalid{0},
       rotor_speeds_out_of_order{0};
   std::atomic<uint64_t> world_status_malformed{0};
@@ -55,6 +55,12 @@ void VehicleLinkConfig::validate() const {
   if (!std::isfinite(max_rotor_speed_reading) || max_rotor_speed_reading <= 0.0) {
     throw ParameterError("max_rotor_speed_reading", "must be positive and finite");
   }
+  if (max_step_jump < 1) {
+    throw ParameterError("max_step_jump", "must be >= 1");
+  }
+  if (!std::isfinite(max_stamp_jump) || max_stamp_jump <= 0.0) {
+    throw ParameterError("max_stamp_jump", "must be positive and finite");
+  }
   if (!std::isfinite(quaternion_tolerance) || quaternion_tolerance <= 0.0 ||
       quaternion_tolerance >= 0.5) {
     throw ParameterError("quaternion_tolerance", "must be in (0, 0.5)");
@@ -62,7 +68,11 @@ void VehicleLinkConfig::validate() const {
 }
 
 LcmVehicleLink::LcmVehicleLink(const VehicleLinkConfig& config, VehicleLinkListener* listener)
-    : config_(config), listener_(listener), counters_(std::make_unique<AtomicCounters>()) {
+    : config_(config),
+      listener_(listener),
+      state_order_(config.max_step_jump, config.max_stamp_jump),
+      rotor_order_(config.max_step_jump, config.max_stamp_jump),
+      counters_(std::make_unique<AtomicCounters>()) {
   config_.validate();
   if (listener_ == nullptr) {
     throw ParameterError("listener", "must not be null");
@@ -101,9 +111,8 @@ void LcmVehicleLink::onStatePacket(const lcm::ReceiveBuffer* rbuf, const std::st
   counters_->state_gaps = state_seq_.gaps();
   counters_->state_missed = state_seq_.missedTotal();
   const int64_t latest = latest_step_.load();
-  const bool restarted = seq == SequenceResult::kRestarted;
-  if (seq != SequenceResult::kRepeated && !restarted && latest >= 0 && state_msg_.step == latest &&
-      state_msg_.stamp == latest_stamp_.load()) {
+  const OrderVerdict order = state_order_.check(state_msg_.step, state_msg_.stamp);
+  if (order == OrderVerdict::kResent) {
     // A re-send of the latest step: the world waits for an answer. Pass it on once more only
     // if this vehicle has not answered it yet (its stack may have missed the first one).
     ++counters_->states_resent;
@@ -114,15 +123,19 @@ void LcmVehicleLink::onStatePacket(const lcm::ReceiveBuffer* rbuf, const std::st
     }
     return;
   }
-  if (seq == SequenceResult::kRepeated ||
-      (!restarted && latest >= 0 &&
-       (state_msg_.step <= latest || state_msg_.stamp < latest_stamp_.load()))) {
+  if (order == OrderVerdict::kReject) {
     ++counters_->state_out_of_order;
     listener_->onLinkProblem(LinkProblem::kOutOfOrder,
-                             channel + ": seq " + std::to_string(state_msg_.seq) + " step " +
-                                 std::to_string(state_msg_.step) + " after step " +
-                                 std::to_string(latest) + ", dropped");
+                             channel + ": step " + std::to_string(state_msg_.step) + " stamp " +
+                                 std::to_string(state_msg_.stamp) + " after step " +
+                                 std::to_string(latest) + ": " + toString(order) + ", dropped");
     return;
+  }
+  if (order == OrderVerdict::kResync) {
+    ++counters_->state_resyncs;
+    listener_->onLinkProblem(
+        LinkProblem::kOutOfOrder,
+        channel + ": " + toString(order) + " at step " + std::to_string(state_msg_.step));
   }
   if (seq == SequenceResult::kGap) {
     listener_->onLinkProblem(LinkProblem::kSequenceGap,
@@ -158,12 +171,12 @@ void LcmVehicleLink::onRotorSpeedsPacket(const lcm::ReceiveBuffer* rbuf,
   const SequenceResult seq = rotor_seq_.observe(rotor_msg_.seq);
   counters_->rotor_speeds_gaps = rotor_seq_.gaps();
   counters_->rotor_speeds_missed = rotor_seq_.missedTotal();
-  if (seq == SequenceResult::kRepeated ||
-      (seq != SequenceResult::kRestarted && rotor_msg_.step <= rotor_latest_step_)) {
+  const OrderVerdict order = rotor_order_.check(rotor_msg_.step, rotor_msg_.stamp);
+  if (order == OrderVerdict::kResent || order == OrderVerdict::kReject) {
     ++counters_->rotor_speeds_out_of_order;
-    listener_->onLinkProblem(LinkProblem::kOutOfOrder,
-                             channel + ": seq " + std::to_string(rotor_msg_.seq) + " step " +
-                                 std::to_string(rotor_msg_.step) + ", dropped");
+    listener_->onLinkProblem(LinkProblem::kOutOfOrder, channel + ": step " +
+                                                           std::to_string(rotor_msg_.step) + ": " +
+                                                           toString(order) + ", dropped");
     return;
   }
   if (seq == SequenceResult::kGap) {
@@ -171,7 +184,6 @@ void LcmVehicleLink::onRotorSpeedsPacket(const lcm::ReceiveBuffer* rbuf,
                              channel + ": " + std::to_string(rotor_seq_.lastMissed()) +
                                  " message(s) lost before seq " + std::to_string(rotor_msg_.seq));
   }
-  rotor_latest_step_ = rotor_msg_.step;
   ++counters_->rotor_speeds;
   listener_->onRotorSpeeds(rotor_msg_);
 }
@@ -239,6 +251,7 @@ VehicleLinkCounters LcmVehicleLink::counters() const {
   VehicleLinkCounters s;
   s.states = c.states;
   s.states_resent = c.states_resent;
+  s.state_resyncs = c.state_resyncs;
   s.state_malformed = c.state_malformed;
   s.state_invalid = c.state_invalid;
   s.state_gaps = c.state_gaps;

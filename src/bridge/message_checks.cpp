@@ -83,8 +83,8 @@ const char* toString(StateCheck check) {
       return "ok";
     case StateCheck::kNonFinite:
       return "non-finite value";
-    case StateCheck::kNegativeStamp:
-      return "negative stamp";
+    case StateCheck::kBadStamp:
+      return "stamp outside the ROS time range";
     case StateCheck::kNonUnitQuaternion:
       return "non-unit quaternion";
   }
@@ -97,8 +97,9 @@ StateCheck checkVehicleState(double quaternion_tolerance, pfc_lcm::vehicle_state
       !allFinite(state->angular_velocity)) {
     return StateCheck::kNonFinite;
   }
-  if (state->stamp < 0.0 || state->sent_time < 0.0) {
-    return StateCheck::kNegativeStamp;  // no ROS time before 0
+  if (state->stamp < 0.0 || state->sent_time < 0.0 || state->stamp > kMaxStamp ||
+      state->sent_time > kMaxStamp) {
+    return StateCheck::kBadStamp;  // ros::Time cannot hold it (and would throw)
   }
   double norm_sq = 0.0;
   for (double c : state->orientation) {
@@ -122,8 +123,8 @@ const char* toString(RotorSpeedsCheck check) {
       return "wrong rotor count";
     case RotorSpeedsCheck::kNonFinite:
       return "non-finite value";
-    case RotorSpeedsCheck::kNegativeStamp:
-      return "negative stamp";
+    case RotorSpeedsCheck::kBadStamp:
+      return "stamp outside the ROS time range";
     case RotorSpeedsCheck::kOutOfRange:
       return "speed out of range";
   }
@@ -138,8 +139,8 @@ RotorSpeedsCheck checkRotorSpeeds(const pfc_lcm::rotor_speeds_t& speeds, int exp
   if (!finite(speeds.stamp) || !std::all_of(speeds.speeds.begin(), speeds.speeds.end(), finite)) {
     return RotorSpeedsCheck::kNonFinite;
   }
-  if (speeds.stamp < 0.0) {
-    return RotorSpeedsCheck::kNegativeStamp;
+  if (speeds.stamp < 0.0 || speeds.stamp > kMaxStamp) {
+    return RotorSpeedsCheck::kBadStamp;
   }
   const bool in_range = std::all_of(speeds.speeds.begin(), speeds.speeds.end(),
                                     [max_speed](double n) { return n >= 0.0 && n <= max_speed; });

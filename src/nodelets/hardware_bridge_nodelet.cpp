@@ -102,12 +102,18 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
   // --- LCM thread ------------------------------------------------------------------------------
   void lcmLoop() {
     while (running_ && ros::ok()) {
-      if (link_->handle(kPollTimeout) == bridge::PollResult::kError) {
-        NODELET_ERROR_THROTTLE(kThrottle, "HardwareBridge %s: LCM receive error", mav_.c_str());
+      try {
+        if (link_->handle(kPollTimeout) == bridge::PollResult::kError) {
+          NODELET_ERROR_THROTTLE(kThrottle, "HardwareBridge %s: LCM receive error", mav_.c_str());
+          ++lcm_errors_;
+          std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        }
+        checkStale();
+      } catch (const std::exception& e) {
+        // Nothing a packet holds may end this thread; the packet is lost, the link goes on.
         ++lcm_errors_;
-        std::this_thread::sleep_for(std::chrono::milliseconds(10));
+        NODELET_ERROR_THROTTLE(kThrottle, "HardwareBridge %s: %s", mav_.c_str(), e.what());
       }
-      checkStale();
     }
   }
 
@@ -256,6 +262,7 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
     stat.add("latest_step", link_->latestStep());
     stat.add("states", c.states);
     stat.add("states_resent", c.states_resent);
+    stat.add("state_resyncs", c.state_resyncs);
     stat.add("state_malformed", c.state_malformed);
     stat.add("state_invalid", c.state_invalid);
     stat.add("state_sequence_gaps", c.state_gaps);

@@ -216,7 +216,7 @@ class MujocoWorldNodelet : public nodelet::Nodelet {
     if (running_) {
       stop(pfc_lcm::world_status_t::STOPPED_SHUTDOWN, "end_time reached");
     } else {
-      publishStatus(pfc_lcm::world_status_t::STOPPED_SHUTDOWN, "shut down");
+      stop(pfc_lcm::world_status_t::STOPPED_SHUTDOWN, "shut down");
     }
   }
 

@@ -255,6 +255,23 @@ TEST_F(LcmLinkTest, SequenceGapsAreDetectedAndOldStatesDropped) {
   EXPECT_EQ(alpha_listener_.problems[pfc::LinkProblem::kSequenceGap], 1);
 }
 
+TEST_F(LcmLinkTest, BogusFutureStepDoesNotPoisonTheStateStream) {
+  deliverStep(0);
+  auto bogus = state(1000000);
+  bogus.seq = 1000;
+  publishRaw("alpha/state", bogus);
+  auto far_stamp = state(1);
+  far_stamp.stamp = 3.0e9;
+  far_stamp.seq = 1001;
+  publishRaw("alpha/state", far_stamp);
+  ASSERT_TRUE(pumpUntil([&] { pumpVehicle(); },
+                        [&] { return vehicle_->counters().state_out_of_order == 2; }));
+  EXPECT_EQ(vehicle_->latestStep(), 0);
+  deliverStep(1);  // the world's own stream goes on
+  deliverStep(2);
+  EXPECT_EQ(alpha_listener_.states.size(), 3u);
+}
+
 TEST_F(LcmLinkTest, CommandsAreStampedWithTheLatestStep) {
   deliverStep(3);
   deliverStep(4);

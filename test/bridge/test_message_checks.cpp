@@ -135,10 +135,15 @@ TEST(CheckVehicleState, NonFiniteAnywhereIsRejected) {
   }
 }
 
-TEST(CheckVehicleState, NegativeStampIsRejected) {
+TEST(CheckVehicleState, StampOutsideTheRosTimeRangeIsRejected) {
+  for (double stamp : {-0.015, 5e9, 1e300}) {
+    auto s = hoverState();
+    s.stamp = stamp;
+    EXPECT_EQ(pfc::checkVehicleState(1e-3, &s), pfc::StateCheck::kBadStamp) << stamp;
+  }
   auto s = hoverState();
-  s.stamp = -0.015;
-  EXPECT_EQ(pfc::checkVehicleState(1e-3, &s), pfc::StateCheck::kNegativeStamp);
+  s.sent_time = 1e12;
+  EXPECT_EQ(pfc::checkVehicleState(1e-3, &s), pfc::StateCheck::kBadStamp);
 }
 
 TEST(CheckVehicleState, NonUnitQuaternionIsRejectedRoundingIsRenormalized) {
@@ -174,8 +179,7 @@ TEST(CheckRotorSpeeds, CountRangeAndFiniteness) {
   EXPECT_EQ(pfc::checkRotorSpeeds(nan_stamp, 6, 1000.0), pfc::RotorSpeedsCheck::kNonFinite);
   auto negative_stamp = r;
   negative_stamp.stamp = -1.0;
-  EXPECT_EQ(pfc::checkRotorSpeeds(negative_stamp, 6, 1000.0),
-            pfc::RotorSpeedsCheck::kNegativeStamp);
+  EXPECT_EQ(pfc::checkRotorSpeeds(negative_stamp, 6, 1000.0), pfc::RotorSpeedsCheck::kBadStamp);
   auto negative = r;
   negative.speeds[0] = -1.0;
   EXPECT_EQ(pfc::checkRotorSpeeds(negative, 6, 1000.0), pfc::RotorSpeedsCheck::kOutOfRange);

@@ -14,6 +14,7 @@
 #include "passive_force_control/bridge/lcm_poll.h"
 #include "passive_force_control/bridge/message_checks.h"
 #include "passive_force_control/bridge/sequence_tracker.h"
+#include "passive_force_control/bridge/stream_order.h"
 
 namespace passive_force_control::bridge {
 
@@ -24,6 +25,10 @@ struct VehicleLinkConfig {
   int rotor_count = model::kRotorCount;
   double max_rotor_speed_reading = 1.2 * 838.0;  // rad/s, noise margin above the rotor limit
   double quaternion_tolerance = 1e-3;
+  /// A stream may advance by at most this many steps and seconds per message (more: dropped,
+  /// until 5 consecutive messages agree on the new origin; see StreamOrder).
+  int64_t max_step_jump = 100;
+  double max_stamp_jump = 1.0;
   /// Throws ParameterError for impossible values.
   void validate() const;
 };
@@ -33,7 +38,7 @@ enum class LinkProblem {
   kMalformedPacket,     // does not decode: truncated, wrong type, impossible lengths
   kInvalidValue,        // decodes but holds NaN/Inf, a non-unit quaternion, a wrong rotor count
   kSequenceGap,         // messages of a stream were lost (the newest is still used)
-  kOutOfOrder,          // repeated or older message, or a stamp/step going backwards: dropped
+  kOutOfOrder,          // step/stamp backwards or jumping implausibly: dropped (or a resync)
   kCommandRejected,     // non-finite command: not forwarded
   kCommandClamped,      // out-of-range command: forwarded clamped
   kCommandWithoutState  // a command before any state: nothing to answer
@@ -57,6 +62,7 @@ class VehicleLinkListener {
 struct VehicleLinkCounters {
   uint64_t states = 0;
   uint64_t states_resent = 0;  // re-sends of the latest step (world start-up), not faults
+  uint64_t state_resyncs = 0;  // the stream restarted from a new origin
   uint64_t state_malformed = 0;
   uint64_t state_invalid = 0;
   uint64_t state_gaps = 0;
@@ -125,7 +131,8 @@ class LcmVehicleLink {
   pfc_lcm::vehicle_state_t state_msg_;
   pfc_lcm::rotor_speeds_t rotor_msg_;
   pfc_lcm::world_status_t status_msg_;
-  int64_t rotor_latest_step_ = -1;
+  StreamOrder state_order_;
+  StreamOrder rotor_order_;
 
   // Shared with the sending thread.
   std::atomic<int64_t> latest_step_{-1};

@@ -38,14 +38,17 @@ const char* toString(CommandCheck check);
 /// Clamps `command` into `limits` in place; a non-finite field rejects it untouched.
 CommandCheck sanitizeCommand(const CommandLimits& limits, AttitudeThrustValues* command);
 
-enum class StateCheck { kOk, kNonFinite, kNegativeStamp, kNonUnitQuaternion };
+enum class StateCheck { kOk, kNonFinite, kBadStamp, kNonUnitQuaternion };
 const char* toString(StateCheck check);
+
+/// Stamps are seconds of ROS time: 0 .. kMaxStamp (ros::Time's 32-bit range, with margin).
+constexpr double kMaxStamp = 4.0e9;
 
 /// Checks a state estimate. A quaternion whose norm is within `quaternion_tolerance` of 1 is
 /// renormalized in place (rounding); farther off it is rejected, never silently "fixed".
 StateCheck checkVehicleState(double quaternion_tolerance, pfc_lcm::vehicle_state_t* state);
 
-enum class RotorSpeedsCheck { kOk, kWrongCount, kNonFinite, kNegativeStamp, kOutOfRange };
+enum class RotorSpeedsCheck { kOk, kWrongCount, kNonFinite, kBadStamp, kOutOfRange };
 const char* toString(RotorSpeedsCheck check);
 
 /// Exactly `expected_count` finite speeds in [0, max_speed] (max_speed includes the margin a
