@@ -149,7 +149,9 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
         world_twist ? estimation::measurementFromWorldTwist(t, position, q, linear, angular)
                     : estimation::measurementFromBodyTwist(t, position, q, linear, angular);
     const estimation::EstimateValidity before = estimator_->validity();
+    const estimation::EstimatorCounters counted = estimator_->counters();
     const auto verdict = estimator_->addOdometry(m);
+    logRepairs(counted, estimator_->counters(), t);
     if (verdict != estimation::InputVerdict::kAccepted) {
       NODELET_WARN_THROTTLE(kThrottle, "ForceEstimator %s: odometry rejected (%s, stamp %.6f)",
                             mav_.c_str(), estimation::toString(verdict), t);
@@ -171,6 +173,30 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
       }
     }
     publish(msg->header.stamp);
+  }
+
+  // What the core repaired on this message (it counts; the wrapper tells the operator).
+  void logRepairs(const estimation::EstimatorCounters& before,
+                  const estimation::EstimatorCounters& after, double t) {
+    if (after.cholesky_failures > before.cholesky_failures) {
+      NODELET_ERROR_THROTTLE(kThrottle,
+                             "ForceEstimator %s: Cholesky of P failed at %.6f: covariance reset "
+                             "to P0 (%lu so far)",
+                             mav_.c_str(), t, static_cast<unsigned long>(after.cholesky_failures));
+    }
+    if (after.innovation_failures > before.innovation_failures) {
+      NODELET_ERROR_THROTTLE(kThrottle,
+                             "ForceEstimator %s: innovation covariance not positive definite at "
+                             "%.6f: update skipped, covariance reset",
+                             mav_.c_str(), t);
+    }
+    if (after.gap_resets > before.gap_resets) {
+      NODELET_WARN_THROTTLE(kThrottle,
+                            "ForceEstimator %s: odometry gap over %.3f s before %.6f: restarted "
+                            "from the measurement (%lu so far)",
+                            mav_.c_str(), estimator_->parameters().max_gap, t,
+                            static_cast<unsigned long>(after.gap_resets));
+    }
   }
 
   // ---- outputs --------------------------------------------------------------------------------
