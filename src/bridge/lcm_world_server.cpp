@@ -159,9 +159,9 @@ void LcmWorldServer::onCommandPacket(const lcm::ReceiveBuffer* rbuf, const std::
   v.counters.sequence_gaps = v.command_seq.gaps();
   v.counters.sequence_missed = v.command_seq.missedTotal();
   if (seq == SequenceResult::kRepeated) {
+    // Counted, but the step decides: a bogus far-ahead seq must not silence the vehicle.
     ++v.counters.out_of_order;
-    problem(channel + ": seq " + std::to_string(msg.seq) + " repeated or reordered, dropped");
-    return;
+    problem(channel + ": seq " + std::to_string(msg.seq) + " repeated or reordered");
   }
   const std::string step_text =
       " step " + std::to_string(msg.step) + " (open step " + std::to_string(open_step_) + ")";

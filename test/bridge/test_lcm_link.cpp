@@ -356,12 +356,12 @@ TEST_F(LcmLinkTest, UnknownVehicleMalformedLateFutureAndDuplicateCommands) {
   auto second = cmd(10, 3);
   second.thrust = 20.0;
   publishRaw("alpha/command", second);      // duplicate: the first one counts
-  publishRaw("alpha/command", cmd(10, 3));  // repeated seq
+  publishRaw("alpha/command", cmd(10, 3));  // repeated seq, and a duplicate answer
   ASSERT_TRUE(pumpUntil([&] { pumpWorld(); },
                         [&] {
                           const auto& c = world_->counters(0);
                           return world_->unknownVehicleCommands() == 1 && c.malformed == 1 &&
-                                 c.late == 1 && c.future == 1 && c.duplicate == 1 &&
+                                 c.late == 1 && c.future == 1 && c.duplicate == 2 &&
                                  c.out_of_order == 1;
                         }));
   EXPECT_EQ(world_->lastUnknownVehicle(), "ghost/command");
@@ -369,6 +369,26 @@ TEST_F(LcmLinkTest, UnknownVehicleMalformedLateFutureAndDuplicateCommands) {
   EXPECT_FALSE(world_->answered(1));
   EXPECT_DOUBLE_EQ(world_->takeCommand(0)->values.thrust, 14.0);
   EXPECT_EQ(world_->counters(0).commands, 1u);
+}
+
+TEST_F(LcmLinkTest, BogusFarAheadCommandSeqDoesNotSilenceTheVehicle) {
+  deliverStep(0);
+  pfc_lcm::attitude_thrust_t bogus{};
+  bogus.step = 0;
+  bogus.seq = std::numeric_limits<int64_t>::max() - 1;
+  bogus.thrust = kNaN;  // and nothing flyable in it
+  publishRaw("alpha/command", bogus);
+  ASSERT_TRUE(pumpUntil([&] { pumpWorld(); }, [&] { return world_->answered(0); }));
+  EXPECT_FALSE(world_->takeCommand(0));
+  // The real vehicle's commands for the next steps still answer them.
+  for (int64_t k = 1; k <= 3; ++k) {
+    deliverStep(k);
+    vehicle_->sendCommand({0.0, 0.0, 0.0, 14.0}, 0.01 * k);
+    ASSERT_TRUE(pumpUntil([&] { pumpWorld(); }, [&] { return world_->answered(0); })) << k;
+    const auto c = world_->takeCommand(0);
+    ASSERT_TRUE(c) << k;
+    EXPECT_EQ(c->step, k);
+  }
 }
 
 TEST(LcmLinkConfig, ImpossibleConfigsAreRejected) {
