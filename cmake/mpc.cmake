@@ -52,3 +52,17 @@ install(TARGETS pfc_linear_mpc pfc_linear_mpc_nodelet
 
 pfc_add_rostest_gtest(test_linear_mpc_nodelet test/mpc/linear_mpc_nodelet.test
   SOURCES test/mpc/test_linear_mpc_nodelet.cpp)
+
+# Attitude-model identification from the MuJoCo world (needs the sim component).
+if(TARGET pfc_sim)
+  pfc_add_gtest(test_mpc_attitude_identification
+    SOURCES test/mpc/test_attitude_identification.cpp
+    LIBRARIES pfc_linear_mpc pfc_sim)
+endif()
+
+# Closed loop in the MuJoCo world (needs the world, the bridge and the force estimator).
+if(CATKIN_ENABLE_TESTING AND TARGET pfc_world_nodelet AND TARGET pfc_hardware_bridge_nodelet
+   AND TARGET pfc_force_estimator_nodelet)
+  add_rostest(test/sim_hover_mocap.test DEPENDENCIES pfc_world_nodelet pfc_linear_mpc_nodelet)
+  add_rostest(test/sim_hover_vi.test DEPENDENCIES pfc_world_nodelet pfc_linear_mpc_nodelet)
+endif()

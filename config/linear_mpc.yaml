@@ -5,11 +5,13 @@ linear_mpc:
   prediction_dt: 0.1         # s per step
   # Closed-loop roll/pitch response of the autopilot: tau dphi/dt = gain * cmd - phi.
   # Identified from the MuJoCo world: scripts/identify_attitude_model.py (docs/mpc.md).
+  # Output-error fit to square-wave commands, mocap, seed 7 (R^2 0.97): the motors' dead time
+  # is folded into the time constant.
   attitude:
-    roll_time_constant: 0.25
-    roll_gain: 0.9
-    pitch_time_constant: 0.25
-    pitch_gain: 0.9
+    roll_time_constant: 0.097
+    roll_gain: 1.064
+    pitch_time_constant: 0.109
+    pitch_gain: 1.074
   # linear_drag: [kx, ky, kz]  # 1/s; default: rotor drag of firefly.yaml linearized at hover
   q_position: [40.0, 40.0, 40.0]
   q_velocity: [15.0, 15.0, 15.0]

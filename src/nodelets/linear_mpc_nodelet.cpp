@@ -318,7 +318,8 @@ class LinearMpcNodelet : public nodelet::Nodelet {
         std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
     has_odometry_ = true;
     last_odometry_stamp_ = msg->header.stamp;
-    last_good_odometry_wall_ = now;
+    last_good_odometry_time_ = now;
+    last_good_wall_ = ros::WallTime::now();
     if (mpc_->lastSolve().fallback) {
       NODELET_WARN_THROTTLE(kThrottle, "%s: QP solver failed, saturated LQR fallback (%d so far)",
                             mav_.c_str(), mpc_->fallbackCount());
@@ -335,18 +336,24 @@ class LinearMpcNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!has_odometry_) return;  // never armed: nothing to keep in the air
     const ros::Time now = ros::Time::now();
-    if ((now - last_good_odometry_wall_).toSec() <= safety_.odometry_timeout) return;
-    if (!lost_since_) lost_since_ = last_good_odometry_wall_;
+    // Both clocks must agree that the stream is gone: in a lockstep simulation /clock may run
+    // a few steps ahead of the odometry being processed (ROS time only), and a paused
+    // simulation has no stream without anything being wrong (wall time only).
+    if ((now - last_good_odometry_time_).toSec() <= safety_.odometry_timeout ||
+        (ros::WallTime::now() - last_good_wall_).toSec() <= safety_.odometry_timeout) {
+      return;
+    }
+    if (!lost_since_) lost_since_ = last_good_odometry_time_;
     NODELET_ERROR_THROTTLE(kThrottle,
                            "%s: no usable odometry for %.2f s: level attitude, hover "
                            "thrust for %.1f s, then slow descent",
-                           mav_.c_str(), (now - last_good_odometry_wall_).toSec(),
+                           mav_.c_str(), (now - last_good_odometry_time_).toSec(),
                            safety_.failsafe_hover_time);
     publishFailsafe(now, now);
   }
 
   void publishFailsafe(const ros::Time& stamp, const ros::Time& now) {
-    if (!lost_since_) lost_since_ = has_odometry_ ? last_good_odometry_wall_ : now;
+    if (!lost_since_) lost_since_ = has_odometry_ ? last_good_odometry_time_ : now;
     ++counters_.failsafe_commands;
     publish(control::failsafeCommand(params_, safety_, (now - *lost_since_).toSec()), stamp);
   }
@@ -422,7 +429,8 @@ class LinearMpcNodelet : public nodelet::Nodelet {
   bool holding_initial_ = false;
   bool has_odometry_ = false;
   ros::Time last_odometry_stamp_;
-  ros::Time last_good_odometry_wall_;
+  ros::Time last_good_odometry_time_;  // ROS time of the last odometry the MPC used
+  ros::WallTime last_good_wall_;
   std::optional<ros::Time> lost_since_;
 
   ros::Publisher command_pub_;

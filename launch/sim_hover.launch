@@ -1,0 +1,48 @@
+<!-- Linear MPC closed loop in the MuJoCo world: take off, hover at 1.6 m, a 1 m step in x, a
+     2 N side pull; ends by itself and writes out_dir/metrics.json, sim_hover.csv, sim_hover.png.
+       roslaunch passive_force_control sim_hover.launch out_dir:=/tmp/hover seed:=3 estimator:=vi
+     The world (own manager, lockstep, /clock) and one vehicle manager (HardwareBridge,
+     ForceEstimator, LinearMpc; no admittance) talk over LCM. -->
+<launch>
+  <arg name="out_dir" default="$(env PWD)/out/sim_hover"/>
+  <arg name="seed" default="1"/>
+  <arg name="estimator" default="mocap" doc="mocap | vi"/>
+  <arg name="rviz" default="false"/>
+  <arg name="mav_name" default="firefly1"/>
+  <arg name="scene" default="mpc_hover" doc="config/scenes/SCENE.yaml: vehicle start and the pull (force actor)"/>
+  <arg name="world_config" default="$(find passive_force_control)/config/scenes/$(arg scene).yaml"/>
+  <arg name="disturbance" default="observer" doc="offset-free source: observer | external_wrench | none"/>
+  <arg name="with_estimator" default="true" doc="ForceEstimator (needed for disturbance:=external_wrench)"/>
+  <arg name="hover_height" default="1.6"/>
+  <arg name="step_size" default="1.0"/>
+  <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
+  <arg name="required" default="true" doc="the driver ending ends the launch (false under rostest)"/>
+  <arg name="real_time_factor" default="10" doc="world pacing (lockstep keeps results independent of it); 0 = as fast as possible"/>
+
+  <include file="$(find passive_force_control)/launch/world.launch">
+    <arg name="world_config" value="$(arg world_config)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="estimator" value="$(arg estimator)"/>
+    <arg name="lcm_url" value="$(arg lcm_url)"/>
+    <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+  </include>
+
+  <param name="/$(arg mav_name)/linear_mpc/disturbance_source" value="$(arg disturbance)"/>
+  <include file="$(find passive_force_control)/launch/vehicle.launch">
+    <arg name="mav_name" value="$(arg mav_name)"/>
+    <arg name="role" value="master"/>
+    <arg name="with_admittance" value="false"/>
+    <arg name="with_estimator" value="$(arg with_estimator)"/>
+    <arg name="lcm_url" value="$(arg lcm_url)"/>
+  </include>
+
+  <node pkg="passive_force_control" type="sim_hover_driver.py" name="sim_hover_driver"
+        output="screen" required="$(arg required)">
+    <param name="out_dir" value="$(arg out_dir)"/>
+    <param name="mav_name" value="$(arg mav_name)"/>
+    <param name="world_config" value="$(arg world_config)"/>
+    <param name="hover_height" value="$(arg hover_height)"/>
+    <param name="step_size" value="$(arg step_size)"/>
+  </node>
+</launch>
