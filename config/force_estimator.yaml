@@ -29,6 +29,7 @@ force_estimator:
     force: 5.0
     torque: 0.5
   max_gap: 0.1                    # s: a longer odometry gap restarts from the measurement
+  clock_reset_threshold: 1.0      # s: a stamp this far backwards is a clock restart (filter reset)
   rotor_speed_timeout: 0.05       # s: older rotor speeds mark the estimate invalid
   quaternion_norm_tolerance: 1.0e-3
   max_rotor_speed_factor: 1.5     # rotor speeds above 1.5 n_max are rejected

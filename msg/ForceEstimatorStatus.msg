@@ -15,6 +15,7 @@ uint64 odometry_accepted
 uint64 odometry_rejected    # NaN/Inf, non-unit quaternion, stamp not increasing
 uint64 rotor_speeds_accepted
 uint64 rotor_speeds_rejected  # NaN/Inf, wrong size, out of range, stamp not increasing
+uint64 clock_resets         # stamps jumped back > clock_reset_threshold: restarted
 uint64 gap_resets
 uint64 stale_rotor_steps
 uint64 cholesky_failures

@@ -64,6 +64,8 @@ void ForceEstimatorParameters::validate() const {
   require(mrp_a >= 0.0 && mrp_a <= 1.0, p + "mrp_a",
           "must be in [0, 1], got " + std::to_string(mrp_a));
   require(max_gap > 0.0, p + "max_gap", "must be > 0, got " + std::to_string(max_gap));
+  require(clock_reset_threshold > max_gap, p + "clock_reset_threshold",
+          "must be > max_gap, got " + std::to_string(clock_reset_threshold));
   if (force_model == ForceModel::kExponentialDecay) {
     // Eq. 13 with the real dt (<= max_gap) must keep 1 - dt / tau_bar in (0, 1).
     require(decay_time_constant > max_gap, p + "decay_time_constant",
@@ -123,6 +125,7 @@ ForceEstimatorParameters ForceEstimatorParameters::fromYaml(const ParameterReade
   }
   if (r.has("initial_std")) p.initial_std = readBlock(r.child("initial_std"), p.initial_std, true);
   p.max_gap = r.number("max_gap", p.max_gap);
+  p.clock_reset_threshold = r.number("clock_reset_threshold", p.clock_reset_threshold);
   p.rotor_speed_timeout = r.number("rotor_speed_timeout", p.rotor_speed_timeout);
   p.quaternion_norm_tolerance = r.number("quaternion_norm_tolerance", p.quaternion_norm_tolerance);
   p.max_rotor_speed_factor = r.number("max_rotor_speed_factor", p.max_rotor_speed_factor);

@@ -86,7 +86,14 @@ InputVerdict UsqueForceEstimator::addRotorSpeeds(double time, const double* spee
   InputVerdict verdict = checker_.checkRotorSpeeds(time, speeds, count, checked);
   if (verdict == InputVerdict::kAccepted && rotor_count_ > 0 &&
       !(time > rotor_times_[rotor_head_])) {
-    verdict = InputVerdict::kStampNotIncreasing;
+    if (time < rotor_times_[rotor_head_] - params_.clock_reset_threshold) {
+      // The clock restarted (simulation reset, driver restart): forget the old clock's samples.
+      ++counters_.clock_resets;
+      rotor_count_ = 0;
+      rotor_head_ = -1;
+    } else {
+      verdict = InputVerdict::kStampNotIncreasing;
+    }
   }
   switch (verdict) {
     case InputVerdict::kAccepted:
@@ -134,8 +141,18 @@ InputVerdict UsqueForceEstimator::addOdometry(OdometryMeasurement m) {
     return verdict;
   }
   if (initialized_ && !(m.time > time_)) {
-    ++counters_.odometry_stamp_rejected;
-    return InputVerdict::kStampNotIncreasing;
+    if (!(m.time < time_ - params_.clock_reset_threshold)) {
+      ++counters_.odometry_stamp_rejected;
+      return InputVerdict::kStampNotIncreasing;
+    }
+    // The clock restarted: start over from this measurement (and drop rotor samples of the
+    // old clock, unless their stream already restarted).
+    ++counters_.clock_resets;
+    initialized_ = false;
+    if (rotor_count_ > 0 && rotor_times_[rotor_head_] > m.time + params_.clock_reset_threshold) {
+      rotor_count_ = 0;
+      rotor_head_ = -1;
+    }
   }
   if (norm_error > 1e-12) ++counters_.odometry_quaternion_normalized;
   if (rotor_count_ == 0) {

@@ -190,6 +190,12 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
                              "%.6f: update skipped, covariance reset",
                              mav_.c_str(), t);
     }
+    if (after.clock_resets > before.clock_resets) {
+      NODELET_WARN_THROTTLE(kThrottle,
+                            "ForceEstimator %s: stamps jumped back to %.6f: clock restart, filter "
+                            "restarted",
+                            mav_.c_str(), t);
+    }
     if (after.gap_resets > before.gap_resets) {
       NODELET_WARN_THROTTLE(kThrottle,
                             "ForceEstimator %s: odometry gap over %.3f s before %.6f: restarted "
@@ -319,6 +325,7 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     st->rotor_speeds_accepted = c.rotor_accepted;
     st->rotor_speeds_rejected =
         c.rotor_non_finite + c.rotor_wrong_size + c.rotor_out_of_range + c.rotor_stamp_rejected;
+    st->clock_resets = c.clock_resets;
     st->gap_resets = c.gap_resets;
     st->stale_rotor_steps = c.stale_rotor_steps;
     st->cholesky_failures = c.cholesky_failures;
@@ -371,6 +378,7 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     stat.add("rotor_speeds rejected: size", c.rotor_wrong_size);
     stat.add("rotor_speeds rejected: range", c.rotor_out_of_range);
     stat.add("rotor_speeds rejected: stamp", c.rotor_stamp_rejected);
+    stat.add("clock resets", c.clock_resets);
     stat.add("gap resets", c.gap_resets);
     stat.add("stale rotor speed steps", c.stale_rotor_steps);
     stat.add("cholesky failures", c.cholesky_failures);

@@ -79,6 +79,8 @@ TEST(ForceEstimatorParameters, ImpossibleValuesAreRefusedWithTheKeyNamed) {
   expectRefused("force_estimator: {force_model: exponential_decay, decay_time_constant: 0.05}",
                 "force_estimator.decay_time_constant");
   expectRefused("force_estimator: {max_gap: 0.0}", "force_estimator.max_gap");
+  expectRefused("force_estimator: {clock_reset_threshold: 0.05}",
+                "force_estimator.clock_reset_threshold");
   expectRefused("force_estimator: {rotor_speed_timeout: -1}",
                 "force_estimator.rotor_speed_timeout");
   expectRefused("force_estimator: {quaternion_norm_tolerance: 0}",
@@ -244,7 +246,7 @@ TEST_F(BadInput, RepeatedAndBackwardsStampsAreRejected) {
   OdometryMeasurement back = m;
   back.time -= 0.005;
   EXPECT_EQ(estimator_.addOdometry(back), InputVerdict::kStampNotIncreasing);
-  back.time -= 100.0;
+  back.time = m.time - 0.9;  // below clock_reset_threshold (1 s): a bad stamp, not a restart
   EXPECT_EQ(estimator_.addOdometry(back), InputVerdict::kStampNotIncreasing);
   expectUntouched(before, estimator_);
   EXPECT_EQ(estimator_.counters().odometry_stamp_rejected, 3u);
@@ -253,10 +255,38 @@ TEST_F(BadInput, RepeatedAndBackwardsStampsAreRejected) {
   const std::uint64_t accepted = estimator_.counters().rotor_accepted;
   EXPECT_EQ(estimator_.addRotorSpeeds(m.time, last_.rotor_speeds),
             InputVerdict::kStampNotIncreasing);
-  EXPECT_EQ(estimator_.addRotorSpeeds(m.time - 1.0, last_.rotor_speeds),
+  EXPECT_EQ(estimator_.addRotorSpeeds(m.time - 0.5, last_.rotor_speeds),
             InputVerdict::kStampNotIncreasing);
   EXPECT_EQ(estimator_.counters().rotor_stamp_rejected, 2u);
   EXPECT_EQ(estimator_.counters().rotor_accepted, accepted);
+}
+
+TEST_F(BadInput, ClockRestartResetsTheFilterInsteadOfRejectingForever) {
+  ASSERT_TRUE(estimator_.valid());
+  // Stamps restart near zero (e.g. the simulation was restarted); the flight goes on.
+  const double shift = last_.time + 5.0;
+  for (int k = 0; k < 150; ++k) {
+    test::FlightFrame f = flight_.next();
+    f.time -= shift;
+    f.odometry.time -= shift;
+    // Odometry first after the restart: the old clock's rotor samples must not be used.
+    EXPECT_EQ(estimator_.addOdometry(f.odometry), InputVerdict::kAccepted) << k;
+    EXPECT_EQ(estimator_.addRotorSpeeds(f.time, f.rotor_speeds), InputVerdict::kAccepted) << k;
+    if (k == 0) {
+      EXPECT_FALSE(estimator_.initialized());  // restarted, waiting for new-clock rotor speeds
+      EXPECT_EQ(estimator_.counters().clock_resets, 1u);
+    }
+  }
+  EXPECT_EQ(estimator_.counters().clock_resets, 1u);
+  EXPECT_EQ(estimator_.counters().odometry_stamp_rejected, 0u);
+  EXPECT_TRUE(estimator_.valid());
+  EXPECT_LT(estimator_.wrench().force.norm(), 0.5);
+  EXPECT_NEAR((estimator_.bodyState().position - Eigen::Vector3d(0, 0, 1.5)).norm(), 0.0, 0.05);
+  // A backwards step below the threshold is still a rejected stamp, not a restart.
+  OdometryMeasurement m = nextOdometry();
+  m.time = estimator_.time() - 0.5;
+  EXPECT_EQ(estimator_.addOdometry(m), InputVerdict::kStampNotIncreasing);
+  EXPECT_EQ(estimator_.counters().clock_resets, 1u);
 }
 
 TEST_F(BadInput, WrongRotorArraySizeNanAndImpossibleSpeedsAreRejected) {

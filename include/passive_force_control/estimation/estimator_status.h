@@ -27,6 +27,7 @@ struct EstimatorCounters {
   std::uint64_t rotor_wrong_size = 0;
   std::uint64_t rotor_out_of_range = 0;
   std::uint64_t rotor_stamp_rejected = 0;
+  std::uint64_t clock_resets = 0;         // stamp jumped back > clock_reset_threshold: restart
   std::uint64_t gap_resets = 0;           // odometry gap > max_gap: restarted from measurement
   std::uint64_t stale_rotor_steps = 0;    // predictions made with stale rotor speeds
   std::uint64_t cholesky_failures = 0;    // covariance reset to P_0

@@ -41,6 +41,7 @@ struct ForceEstimatorParameters {
   /// Standard deviations of P_0; velocity, force and torque are also used after a gap reset.
   StateBlockValues initial_std;
 
+  double clock_reset_threshold = 1.0;       // s: a stamp this far backwards is a clock restart
   double max_gap = 0.1;                     // s: longer odometry gaps restart the filter
   double rotor_speed_timeout = 0.05;        // s: older rotor speeds make the estimate invalid
   double quaternion_norm_tolerance = 1e-3;  // | |q| - 1 | above this is rejected
