@@ -88,10 +88,11 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     if (publish_debug_addresses_) {
       address_pub_ = pnh.advertise<std_msgs::UInt64>("debug/external_wrench_address", 100);
     }
+    // Queues of 1 s at 100 Hz: a stalled manager catches up on stamps instead of dropping input.
     const auto hints = ros::TransportHints().tcpNoDelay();
     rotor_sub_ =
-        nh.subscribe("rotor_speeds", 20, &ForceEstimatorNodelet::onRotorSpeeds, this, hints);
-    odometry_sub_ = nh.subscribe("odometry", 20, &ForceEstimatorNodelet::onOdometry, this, hints);
+        nh.subscribe("rotor_speeds", 100, &ForceEstimatorNodelet::onRotorSpeeds, this, hints);
+    odometry_sub_ = nh.subscribe("odometry", 100, &ForceEstimatorNodelet::onOdometry, this, hints);
     last_rate_time_ = ros::WallTime::now();
     NODELET_INFO("ForceEstimator %s: %s (vehicle %s), force model %s, marker %.3f m/N",
                  mav_.c_str(), config_file.c_str(), vehicle_config.c_str(),
