@@ -5,6 +5,9 @@
 admittance:
   control_rate: 100.0            # Hz, one step per wrench estimate
   stale_timeout: 0.1             # s, an older wrench freezes the reference (hold)
+  horizontal_gate: true          # one gate on |(F_x, F_y)| (x thresholds): pulls keep their direction
+  max_translational_speed: 1.0   # m/s, norm of the x, y, z reference rate
+  max_reference_lead: 0.3        # m, the reference never runs further ahead of the vehicle
   axes:
     x:   {enabled: true, virtual_mass: 1.5, damping: 4.0, stiffness: 0.0,
           threshold_on: 1.0, threshold_off: 0.6, max_deviation: 5.0, max_speed: 1.0}

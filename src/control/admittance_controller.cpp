@@ -1,5 +1,6 @@
 #include "passive_force_control/control/admittance_controller.h"
 
+#include <algorithm>
 #include <cmath>
 
 #include "passive_force_control/model/quaternion_utils.h"
@@ -75,6 +76,7 @@ const AdmittanceOutput& AdmittanceController::step(const Eigen::Vector4d& raw_wr
     for (int i = 0; i < kAdmittanceAxisCount; ++i) landing_snapshot_[i] = axes_[i].offset();
   }
   output_.admitted_wrench.setZero();
+  translational_limited_ = false;
   switch (event.transition) {
     case AdmittanceTransition::kLanded:
       // Undo what the ground reaction did to the reference during T_landing.
@@ -96,16 +98,69 @@ const AdmittanceOutput& AdmittanceController::step(const Eigen::Vector4d& raw_wr
   if (fsm_.state() == AdmittanceState::kEngaged &&
       event.transition != AdmittanceTransition::kEngaged) {
     const Eigen::Vector4d& f = fsm_.correctedWrench();
+    Eigen::Vector3d before;
+    for (int i = 0; i < 3; ++i) before[i] = axes_[i].offset();
+    Eigen::Vector4d admitted = Eigen::Vector4d::Zero();
+    for (int i = 0; i < kAdmittanceAxisCount; ++i) {
+      if (parameters_.axes[i].enabled) admitted[i] = gates_[i].filter(f[i]);
+    }
+    if (parameters_.horizontal_gate && parameters_.axes[kAxisX].enabled) {
+      // One gate on |F_xy| (x thresholds); the y gate mirrors it for the status.
+      const bool open = gates_[kAxisX].filter(std::hypot(f[kAxisX], f[kAxisY])) != 0.0;
+      gates_[kAxisY] = gates_[kAxisX];
+      admitted[kAxisX] = open ? f[kAxisX] : 0.0;
+      admitted[kAxisY] = open ? f[kAxisY] : 0.0;
+    }
     for (int i = 0; i < kAdmittanceAxisCount; ++i) {
       if (!parameters_.axes[i].enabled) continue;
-      const double admitted = gates_[i].filter(f[i]);
-      output_.admitted_wrench[i] = admitted;
-      axes_[i].step(admitted);
+      output_.admitted_wrench[i] = admitted[i];
+      axes_[i].step(admitted[i]);
     }
+    limitTranslationalSpeed(before);
+    limitReferenceLead(desired, vehicle);
   }
   output_.transition = event.transition;
   fillOutput(desired);
   return output_;
+}
+
+void AdmittanceController::limitTranslationalSpeed(const Eigen::Vector3d& before) {
+  const double v_max = parameters_.max_translational_speed;
+  Eigen::Vector3d rate, moved;
+  for (int i = 0; i < 3; ++i) {
+    rate[i] = axes_[i].rate();
+    moved[i] = axes_[i].offset() - before[i];
+  }
+  const double excess =
+      std::max(rate.norm() / v_max, moved.norm() / (v_max * parameters_.controlPeriod()));
+  translational_limited_ = excess > 1.0;
+  if (!translational_limited_) return;
+  // Scale the three axes alike: the reference keeps moving along the force.
+  const double s = 1.0 / excess;
+  for (int i = 0; i < 3; ++i) axes_[i].reset(before[i] + s * moved[i], s * rate[i]);
+}
+
+void AdmittanceController::limitReferenceLead(const AdmittancePose& desired,
+                                              const AdmittanceVehicleState& vehicle) {
+  if (!vehicle.valid) return;
+  Eigen::Vector3d lead = Eigen::Vector3d::Zero();
+  for (int i = 0; i < 3; ++i) {
+    if (parameters_.axes[i].enabled) {
+      lead[i] = desired.position[i] + axes_[i].offset() - vehicle.position[i];
+    }
+  }
+  const double n = lead.norm();
+  if (n <= parameters_.max_reference_lead) return;
+  const Eigen::Vector3d u = lead / n;
+  const Eigen::Vector3d excess = (n - parameters_.max_reference_lead) * u;
+  Eigen::Vector3d rate;
+  for (int i = 0; i < 3; ++i) rate[i] = axes_[i].rate();
+  const double outward = rate.dot(u);
+  if (outward > 0.0) rate -= outward * u;  // no further run-away, motion back stays
+  for (int i = 0; i < 3; ++i) {
+    if (parameters_.axes[i].enabled) axes_[i].reset(axes_[i].offset() - excess[i], rate[i]);
+  }
+  translational_limited_ = true;
 }
 
 void AdmittanceController::fillOutput(const AdmittancePose& desired) {
@@ -119,7 +174,7 @@ void AdmittanceController::fillOutput(const AdmittancePose& desired) {
     output_.offset_rate[i] = axes_[i].rate();
     output_.axis_active[i] = parameters_.axes[i].enabled && gates_[i].active() &&
                              fsm_.state() == AdmittanceState::kEngaged;
-    output_.axis_limited[i] = axes_[i].limited();
+    output_.axis_limited[i] = axes_[i].limited() || (i < 3 && translational_limited_);
   }
 }
 

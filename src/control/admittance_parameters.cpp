@@ -62,6 +62,16 @@ void AdmittanceParameters::validate() const {
           "must be finite");
   requireNonNegative(collision.retreat_distance, kRoot + ".collision.retreat_distance");
   requirePositive(stale_timeout, kRoot + ".stale_timeout");
+  requirePositive(max_translational_speed, kRoot + ".max_translational_speed");
+  requirePositive(max_reference_lead, kRoot + ".max_reference_lead");
+  if (horizontal_gate) {
+    require(axes[kAxisY].threshold_on == axes[kAxisX].threshold_on &&
+                axes[kAxisY].threshold_off == axes[kAxisX].threshold_off,
+            kRoot + ".axes.y.threshold_on",
+            "with horizontal_gate the y thresholds must equal the x thresholds");
+    require(axes[kAxisY].enabled == axes[kAxisX].enabled, kRoot + ".axes.y.enabled",
+            "with horizontal_gate x and y are enabled together");
+  }
   // Each timer must be at least one control step, or it could never be measured.
   const double dt = controlPeriod();
   require(calibration.duration >= dt, kRoot + ".calibration.duration",
@@ -124,6 +134,9 @@ AdmittanceParameters AdmittanceParameters::fromYaml(const ParameterReader& root)
   p.collision.retreat_distance = k.number("retreat_distance", p.collision.retreat_distance);
 
   p.stale_timeout = r.number("stale_timeout", p.stale_timeout);
+  p.max_translational_speed = r.number("max_translational_speed", p.max_translational_speed);
+  p.max_reference_lead = r.number("max_reference_lead", p.max_reference_lead);
+  p.horizontal_gate = r.boolean("horizontal_gate", p.horizontal_gate);
   p.validate();
   return p;
 }

@@ -432,3 +432,78 @@ TEST(AdmittanceFsm, HoldZeroesTheRates) {
   const double x = c.output().reference.position.x();
   EXPECT_EQ(c.referenceFor(d).position.x(), x);
 }
+
+TEST(AdmittanceFsm, TranslationalSpeedLimitKeepsTheForceDirection) {
+  AdmittanceParameters p = testParameters();
+  p.max_translational_speed = 1.0;  // per-axis limits are 2 m/s: only the norm acts
+  AdmittanceController c(p);
+  const AdmittancePose d = hoverPose();
+  engageWith(&c, Eigen::Vector4d::Zero(), d);
+  const Eigen::Vector3d f(7.5, 2.4, -1.2);
+  Eigen::Vector3d previous = c.output().reference.position;
+  for (int n = 0; n < 500; ++n) {
+    c.step(Eigen::Vector4d(f.x(), f.y(), f.z(), 0.0), d, at(d));
+    const Eigen::Vector3d r = c.output().reference.position;
+    ASSERT_LE((r - previous).norm(), 1.0 * kDt + 1e-12) << n;
+    previous = r;
+  }
+  const Eigen::Vector3d moved = c.output().reference.position - d.position;
+  EXPECT_NEAR(moved.normalized().dot(f.normalized()), 1.0, 1e-12);  // along the force
+  EXPECT_NEAR(c.output().offset_rate.head<3>().norm(), 1.0, 1e-9);
+  EXPECT_TRUE(c.output().axis_limited[kAxisX]);
+}
+
+TEST(AdmittanceFsm, ReferenceNeverLeadsTheVehicleByMoreThanTheLimit) {
+  AdmittanceParameters p = testParameters();
+  p.max_reference_lead = 0.3;
+  AdmittanceController c(p);
+  const AdmittancePose d = hoverPose();
+  engageWith(&c, Eigen::Vector4d::Zero(), d);
+  // The vehicle lags: it stays where it is while a strong pull drives the reference.
+  const AdmittanceVehicleState stuck = at(d);
+  for (int n = 0; n < 500; ++n) {
+    c.step(Eigen::Vector4d(6.0, 3.0, 0.0, 0.0), d, stuck);
+    ASSERT_LE((c.output().reference.position - stuck.position).norm(), 0.3 + 1e-12) << n;
+  }
+  const Eigen::Vector3d lead = c.output().reference.position - stuck.position;
+  EXPECT_NEAR(lead.norm(), 0.3, 1e-9);
+  EXPECT_NEAR(lead.normalized().dot(Eigen::Vector3d(2.0, 1.0, 0.0).normalized()), 1.0, 1e-6);
+  EXPECT_LE(c.output().offset_rate.head<3>().dot(lead), 1e-12);  // no outward rate kept
+  // The vehicle catches up: the reference moves on with it.
+  AdmittanceVehicleState moved = stuck;
+  moved.position += lead;
+  c.step(Eigen::Vector4d(6.0, 3.0, 0.0, 0.0), d, moved);
+  EXPECT_GT((c.output().reference.position - stuck.position).norm(), 0.3);
+  // Without odometry the limit cannot act (and does not invent a vehicle position).
+  AdmittanceController blind(p);
+  engageWith(&blind, Eigen::Vector4d::Zero(), d);
+  for (int n = 0; n < 500; ++n) blind.step(Eigen::Vector4d(6.0, 3.0, 0.0, 0.0), d, {});
+  EXPECT_GT((blind.output().reference.position - d.position).norm(), 1.0);
+}
+
+TEST(AdmittanceFsm, HorizontalGateAdmitsADiagonalPullWhole) {
+  // |F| = 1.2 N at 30 deg: F_y = 0.6 N is below the 1.0 N threshold on its own.
+  const Eigen::Vector4d diagonal(1.2 * std::cos(M_PI / 6), 1.2 * std::sin(M_PI / 6), 0.0, 0.0);
+  AdmittanceParameters p = testParameters();
+  AdmittanceController per_axis(p);
+  p.horizontal_gate = true;
+  p.validate();
+  AdmittanceController joint(p);
+  const AdmittancePose d = hoverPose();
+  engageWith(&per_axis, Eigen::Vector4d::Zero(), d);
+  engageWith(&joint, Eigen::Vector4d::Zero(), d);
+  for (int n = 0; n < 200; ++n) {
+    per_axis.step(diagonal, d, at(d));
+    joint.step(diagonal, d, at(d));
+  }
+  EXPECT_EQ(per_axis.output().offset[kAxisY], 0.0);  // the paper's per-axis gate drops F_y
+  EXPECT_GT(per_axis.output().offset[kAxisX], 0.1);
+  const Eigen::Vector2d moved = joint.output().offset.head<2>();
+  EXPECT_NEAR(std::atan2(moved.y(), moved.x()), M_PI / 6, 1e-9);  // along the force
+  EXPECT_TRUE(joint.output().axis_active[kAxisY]);
+  // Below the threshold as a vector: nothing moves.
+  AdmittanceController quiet(p);
+  engageWith(&quiet, Eigen::Vector4d::Zero(), d);
+  for (int n = 0; n < 200; ++n) quiet.step(Eigen::Vector4d(0.6, 0.6, 0.0, 0.0), d, at(d));
+  EXPECT_EQ(quiet.output().offset, Eigen::Vector4d::Zero());
+}

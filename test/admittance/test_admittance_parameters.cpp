@@ -111,6 +111,15 @@ TEST(AdmittanceParameters, EveryBadTimeOrThresholdIsRefusedWithItsKey) {
     a["collision"]["safe_position"] = std::vector<double>{1.0, 2.0};
   });
   expectKeyError("calibration", [](YAML::Node& a) { a.remove("calibration"); });
+  expectKeyError("max_translational_speed",
+                 [](YAML::Node& a) { a["max_translational_speed"] = 0.0; });
+  expectKeyError("max_translational_speed",
+                 [](YAML::Node& a) { a["max_translational_speed"] = kNaN; });
+  expectKeyError("max_reference_lead", [](YAML::Node& a) { a["max_reference_lead"] = -0.3; });
+  expectKeyError("axes.y.threshold_on", [](YAML::Node& a) {
+    a["horizontal_gate"] = true;
+    a["axes"]["y"]["threshold_on"] = 2.0;
+  });
 }
 
 TEST(AdmittanceParameters, MissingRootAndFileAreNamed) {

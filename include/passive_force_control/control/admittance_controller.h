@@ -75,6 +75,8 @@ class AdmittanceController {
   void stopAxes();
   void computeSafeReference(const AdmittanceVehicleState& vehicle);
   void fillOutput(const AdmittancePose& desired);
+  void limitTranslationalSpeed(const Eigen::Vector3d& before);
+  void limitReferenceLead(const AdmittancePose& desired, const AdmittanceVehicleState& vehicle);
 
   AdmittanceParameters parameters_;
   AdmittanceFsm fsm_;
@@ -84,6 +86,7 @@ class AdmittanceController {
   AdmittancePose safe_reference_;
   AdmittancePose last_reference_;
   bool have_reference_ = false;
+  bool translational_limited_ = false;
   AdmittanceOutput output_;
 };
 

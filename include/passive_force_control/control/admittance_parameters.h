@@ -68,6 +68,19 @@ struct AdmittanceParameters {
   AdmittanceLandingParameters landing{};
   AdmittanceCollisionParameters collision{};
   double stale_timeout = 0.1;  // wrench older than this freezes the reference [s], > 0
+  /// Limit on the norm of the x, y, z offset rate [m/s], > 0. Unlike the per-axis max_speed it
+  /// keeps the direction of the motion: a strong pull is followed along the force, not at 45 deg.
+  double max_translational_speed = 1.0e3;
+  /// The reference never leads the vehicle (odometry position) by more than this [m], > 0, over
+  /// the enabled x, y, z axes: when the position controller lags (a fast pull), the compliant
+  /// reference must not run away from the vehicle and drag it past the point where the force
+  /// ended. Inactive without valid odometry.
+  double max_reference_lead = 1.0e3;
+  /// false (paper V-C): x and y are gated each on its own |F_i|. true: one gate on the horizontal
+  /// force |(F_x, F_y)| with the x thresholds (y's must be equal): a diagonal pull is admitted
+  /// whole, instead of the weaker axis closing first and turning the reference toward the
+  /// dominant one.
+  bool horizontal_gate = false;
 
   AdmittanceParameters();
 

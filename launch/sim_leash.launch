@@ -1,0 +1,78 @@
+<!-- Drone on a leash (paper VI-D, issue 6), closed loop in the MuJoCo world: one Firefly with
+     the full stack (HardwareBridge, ForceEstimator, AdmittanceController with k = 0 on every
+     axis, LinearMpc); a scripted hand drags it by a 1 m string 2 m along x and 1 m along y at
+     walking pace, stops and lets the string go slack. Ends by itself and writes
+     OUT_DIR/metrics.json (follow_rms_m, displacement_error_m, drift_after_release_m, ...),
+     OUT_DIR/leash.csv, OUT_DIR/leash.png (and the bag it measured them from).
+       roslaunch passive_force_control sim_leash.launch out_dir:=/tmp/leash seed:=3 estimator:=vi
+     The hand's path and timing are the scene's (world_config); the driver reads them from it.
+     The world runs in lockstep as fast as the stack allows; the driver loads the world nodelet
+     only once the recorder and the vehicle stack are up, so no second of the run is missed. -->
+<launch>
+  <arg name="out_dir" default="$(find passive_force_control)/out/leash"/>
+  <arg name="seed" default="1"/>
+  <arg name="estimator" default="vi" doc="state estimate stand-in: vi or mocap"/>
+  <arg name="rviz" default="false"/>
+  <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 5.0)" doc="pacing of the lockstep world; 0: as fast as it goes (results are the same, lockstep)"/>
+  <arg name="world_config" default="$(find passive_force_control)/config/scenes/leash_drag.yaml"/>
+  <arg name="admittance_config" default="$(find passive_force_control)/config/admittance_leash.yaml"/>
+  <arg name="hover_position" default="[0.0, 0.0, 1.6]" doc="desired pose of the vehicle (world, m)"/>
+  <arg name="observe_after_release" default="30.0" doc="s after the release over which drift is measured"/>
+  <arg name="lcm_url" default="udpm://239.255.76.67:7671?ttl=0" doc="own port: runs in parallel with other scenarios"/>
+  <arg name="shutdown_at_end" default="true" doc="false: the driver's end does not end the launch (rostest)"/>
+  <arg name="mav_name" default="firefly1"/>
+  <!-- The MPC's offset-free observer (time constant 0.5 s) takes the leash tension for a
+       disturbance and rejects it: the vehicle then fights the very pull the admittance complies
+       with (measured: twice the peak tension, the drag ends 0.25 m off). A compliant vehicle
+       wants a plain position loop; the admittance's calibration removes constant offsets. -->
+  <arg name="mpc_disturbance_source" default="none" doc="none, observer or external_wrench; empty: config/linear_mpc.yaml"/>
+  <param if="$(eval mpc_disturbance_source != '')" name="$(arg mav_name)/linear_mpc/disturbance_source" value="$(arg mpc_disturbance_source)"/>
+
+  <param name="/use_sim_time" value="true"/>
+
+  <!-- The world's manager and its parameters (as launch/world.launch); the driver loads the
+       MujocoWorld nodelet named /mujoco_world into it. -->
+  <node pkg="nodelet" type="nodelet" name="world_manager" args="manager" output="screen" required="true">
+    <param name="num_worker_threads" value="2"/>
+  </node>
+  <group ns="mujoco_world">
+    <param name="world_config" value="$(arg world_config)"/>
+    <param name="config_file" value="$(find passive_force_control)/config/world.yaml"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="estimator" value="$(arg estimator)"/>
+    <param name="lockstep" value="true"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="end_time" value="0"/>
+    <param name="lcm_url" value="$(arg lcm_url)"/>
+  </group>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find passive_force_control)/rviz/transport.rviz"/>
+
+  <include file="$(find passive_force_control)/launch/vehicle.launch">
+    <arg name="mav_name" value="$(arg mav_name)"/>
+    <arg name="role" value="slave"/>
+    <arg name="admittance_config" value="$(arg admittance_config)"/>
+    <arg name="lcm_url" value="$(arg lcm_url)"/>
+  </include>
+
+  <!-- The prefix creates out_dir before rosbag opens its bag there. -->
+  <node pkg="rosbag" type="record" name="leash_recorder" output="log"
+        launch-prefix="bash -c 'mkdir -p $(arg out_dir) &amp;&amp; exec &quot;$0&quot; &quot;$@&quot;'"
+        args="-O $(arg out_dir)/leash.bag /ground_truth/$(arg mav_name)/odometry
+              /ground_truth/$(arg mav_name)/external_wrench /ground_truth/wire_tensions
+              /$(arg mav_name)/external_wrench /$(arg mav_name)/reference /$(arg mav_name)/status
+              /$(arg mav_name)/odometry"/>
+
+  <node pkg="passive_force_control" type="sim_leash.py" name="leash_driver" output="screen"
+        required="$(arg shutdown_at_end)">
+    <param name="out_dir" value="$(arg out_dir)"/>
+    <param name="mav_name" value="$(arg mav_name)"/>
+    <param name="world_config" value="$(arg world_config)"/>
+    <rosparam param="hover_position" subst_value="true">$(arg hover_position)</rosparam>
+    <param name="observe_after_release" value="$(arg observe_after_release)"/>
+    <param name="recorder" value="/leash_recorder"/>
+    <param name="bag" value="$(arg out_dir)/leash.bag"/>
+    <param name="world_manager" value="/world_manager"/>
+    <param name="world_nodelet" value="mujoco_world"/>
+  </node>
+</launch>
