@@ -57,8 +57,10 @@ rviz: build
 	@PFC_BUILD_DIR=$(ABS_BUILD) bash scripts/rviz.sh
 
 lint:
-	@mkdir -p $(ABS_BUILD)/lint && ln -sfn $(CURDIR) $(ABS_BUILD)/lint/passive_force_control
-	catkin_lint --strict -W2 $(ABS_BUILD)/lint/passive_force_control
+	@# catkin_lint wants the directory named like the package; link it from outside the tree
+	@# (a link inside the tree would make roslaunch see every file twice).
+	@d=$$(mktemp -d) && ln -s $(CURDIR) $$d/passive_force_control && \
+	  { catkin_lint --strict -W2 $$d/passive_force_control; rc=$$?; rm -rf $$d; exit $$rc; }
 	clang-format --dry-run --Werror $$(git ls-files '*.cpp' '*.h')
 
 format:
