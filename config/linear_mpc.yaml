@@ -29,6 +29,8 @@ linear_mpc:
     observer_time_constant: 0.5   # s
     max_acceleration: 6.0         # m/s^2 per axis, clamp of the estimate
     external_wrench_timeout: 0.2  # s, older wrench -> the observer takes over
+    attitude_bias_time_constant: 1.0  # s, attitude-loop input bias (absorbs a gain error)
+    max_attitude_bias: 0.1            # rad
   solver: qpoases            # qpoases | proxqp (bench_mpc measures both)
   warm_start: true
   max_solver_iterations: 200

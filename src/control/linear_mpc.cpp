@@ -143,6 +143,8 @@ void LinearMpc::setMeasuredForce(const Eigen::Vector3d& force_world, double time
 
 void LinearMpc::reset() {
   observer_.reset();
+  attitude_bias_.setZero();
+  has_bias_sample_ = false;
   solver_->resetWarmStart();
   previous_input_ << 0.0, 0.0, params_.hoverThrust();
   disturbance_world_.setZero();
@@ -166,12 +168,32 @@ Eigen::Vector3d LinearMpc::knownDisturbance(double time) const {
   return measured_force_ / params_.mass;
 }
 
-void LinearMpc::estimateDisturbance(const Eigen::Vector3d& velocity, double time) {
+void LinearMpc::estimateDisturbance(const MpcState& x0, const Eigen::Vector3d& velocity,
+                                    double time) {
   if (params_.disturbance_source == DisturbanceSource::kNone) {
     disturbance_world_.setZero();
+    attitude_bias_.setZero();
     return;
   }
   observer_.correct(time, velocity);
+  // Input bias of the attitude loop (e.g. its true gain differs from the identified one): the
+  // residual of the first-order model over the last control interval, phi = a phi_prev +
+  // b (u_prev + bias), low-passed. Without it a gain error leaves a steady position offset
+  // under a constant force, because the acceleration disturbance alone cannot explain it.
+  const double dt = time - bias_time_;
+  if (has_bias_sample_ && dt > 1e-6 && dt <= 0.2) {
+    const AttitudeResponse* axes[2] = {&params_.roll, &params_.pitch};
+    for (int i = 0; i < 2; ++i) {
+      const double a = std::exp(-dt / axes[i]->time_constant);
+      const double b = axes[i]->gain * (1.0 - a);
+      const double predicted = a * bias_angles_[i] + b * (bias_inputs_[i] + attitude_bias_[i]);
+      const double raw = attitude_bias_[i] + (x0[kRoll + i] - predicted) / b;
+      const double alpha = dt / (params_.attitude_bias_time_constant + dt);
+      attitude_bias_[i] += alpha * (raw - attitude_bias_[i]);
+    }
+    attitude_bias_ =
+        attitude_bias_.cwiseMax(-params_.max_attitude_bias).cwiseMin(params_.max_attitude_bias);
+  }
   disturbance_world_ = (knownDisturbance(time) + observer_.estimate())
                            .cwiseMax(-params_.max_disturbance_accel)
                            .cwiseMin(params_.max_disturbance_accel);
@@ -179,6 +201,10 @@ void LinearMpc::estimateDisturbance(const Eigen::Vector3d& velocity, double time
 
 void LinearMpc::predictDisturbance(const MpcState& x0, double yaw, const MpcInput& u, double time) {
   if (params_.disturbance_source == DisturbanceSource::kNone) return;
+  bias_angles_ << x0[kRoll], x0[kPitch];
+  bias_inputs_ << u[kRollCmd], u[kPitchCmd];
+  bias_time_ = time;
+  has_bias_sample_ = std::isfinite(time) && bias_angles_.allFinite() && bias_inputs_.allFinite();
   // The observer learns what the linear model (with the known part) misses over the coming
   // interval; the residual includes the model's own small-angle and gain errors, so the
   // steady state is offset-free.
@@ -211,8 +237,8 @@ void LinearMpc::fillReferences(double time, double yaw) {
       state_ref_.segment<kNx>(kNx * (k - 1)) << p, v, roll, pitch;
     }
     if (k < n_) {
-      input_ref_.segment<kNu>(kNu * k) << roll / params_.roll.gain, pitch / params_.pitch.gain,
-          thrust;
+      input_ref_.segment<kNu>(kNu * k) << roll / params_.roll.gain - attitude_bias_[0],
+          pitch / params_.pitch.gain - attitude_bias_[1], thrust;
     }
   }
 }
@@ -228,12 +254,13 @@ MpcInput LinearMpc::fallbackInput(const MpcState& x0) const {
 AttitudeThrustCommand LinearMpc::computeCommand(const model::RigidBodyState& state, double time) {
   double yaw = 0.0;
   const MpcState x0 = headingState(state, &yaw);
-  estimateDisturbance(state.velocity, time);
+  estimateDisturbance(x0, state.velocity, time);
   fillReferences(time, yaw);
 
   const Eigen::Vector3d d_heading = yawRotation(yaw).transpose() * disturbance_world_;
   const Eigen::Vector3d w = d_heading - params_.gravity * Eigen::Vector3d::UnitZ();
-  const MpcState affine = model_.e * w;
+  MpcState affine = model_.e * w;
+  affine.noalias() += model_.b.leftCols<2>() * attitude_bias_;
   free_response_.noalias() = phi_ * x0;
   free_response_.noalias() += s_ * affine;
   predicted_ = free_response_ - state_ref_;  // reused as a buffer for the tracking error

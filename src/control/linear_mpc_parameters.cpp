@@ -95,6 +95,11 @@ void LinearMpcParameters::validate() const {
   require(finitePositive(max_disturbance_accel), "disturbance.max_acceleration", "must be > 0");
   require(finitePositive(external_wrench_timeout), "disturbance.external_wrench_timeout",
           "must be > 0");
+  require(finitePositive(attitude_bias_time_constant), "disturbance.attitude_bias_time_constant",
+          "must be > 0");
+  require(finitePositive(max_attitude_bias) && max_attitude_bias < max_roll &&
+              max_attitude_bias < max_pitch,
+          "disturbance.max_attitude_bias", "must be > 0 and below the roll/pitch limits");
   require(max_solver_iterations >= 1, "max_solver_iterations", "must be >= 1");
 }
 

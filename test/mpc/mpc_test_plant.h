@@ -18,7 +18,8 @@ struct MpcTestPlant {
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   double roll = 0.0, pitch = 0.0, yaw = 0.0;
   Eigen::Vector3d external_force = Eigen::Vector3d::Zero();
-  double mass_scale = 1.0;  // true mass / model mass (model mismatch)
+  double mass_scale = 1.0;           // true mass / model mass (model mismatch)
+  double attitude_gain_scale = 1.0;  // true attitude-loop gain / model gain
 
   model::RigidBodyState state() const {
     model::RigidBodyState s;
@@ -41,8 +42,9 @@ struct MpcTestPlant {
                                     external_force / m;
       position += h * velocity;
       velocity += h * accel;
-      roll += h * (params.roll.gain * roll_cmd - roll) / params.roll.time_constant;
-      pitch += h * (params.pitch.gain * pitch_cmd - pitch) / params.pitch.time_constant;
+      const double k = attitude_gain_scale;
+      roll += h * (k * params.roll.gain * roll_cmd - roll) / params.roll.time_constant;
+      pitch += h * (k * params.pitch.gain * pitch_cmd - pitch) / params.pitch.time_constant;
       yaw = model::wrapAngle(yaw + h * yaw_rate);
     }
   }

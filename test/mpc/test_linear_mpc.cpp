@@ -212,7 +212,7 @@ TEST(LinearMpc, SolverFailureFallsBackToSaturatedLqrAndCounts) {
 
 // Flies the nonlinear test plant under a constant force and returns the steady position error.
 double steadyErrorUnderForce(DisturbanceSource source, const Eigen::Vector3d& force,
-                             double mass_scale) {
+                             double mass_scale, double attitude_gain_scale = 1.0) {
   LinearMpcParameters p = defaults();
   p.disturbance_source = source;
   LinearMpc mpc(p);
@@ -221,6 +221,7 @@ double steadyErrorUnderForce(DisturbanceSource source, const Eigen::Vector3d& fo
   plant.position = Eigen::Vector3d(0.0, 0.0, 1.6);
   plant.external_force = force;
   plant.mass_scale = mass_scale;
+  plant.attitude_gain_scale = attitude_gain_scale;
   EXPECT_TRUE(mpc.setReference(pose(plant.position)));
   for (int k = 0; k < 2000; ++k) {
     const double t = 0.01 * k;
@@ -239,6 +240,10 @@ TEST(LinearMpc, OffsetFreeUnderConstantForce) {
   EXPECT_LT(steadyErrorUnderForce(DisturbanceSource::kExternal, pull, 1.0), 0.005);
   // The observer also absorbs a 10 % mass error.
   EXPECT_LT(steadyErrorUnderForce(DisturbanceSource::kObserver, pull, 1.1), 0.005);
+  // And an attitude loop whose gain is 8 % off the identified one (input-bias estimate),
+  // with the estimator's force too.
+  EXPECT_LT(steadyErrorUnderForce(DisturbanceSource::kObserver, pull, 1.0, 0.92), 0.005);
+  EXPECT_LT(steadyErrorUnderForce(DisturbanceSource::kExternal, pull, 1.0, 1.08), 0.005);
 }
 
 TEST(LinearMpc, YawRotatesRollPitchCommands) {

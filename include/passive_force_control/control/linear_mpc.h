@@ -61,6 +61,8 @@ class LinearMpc {
   int fallbackCount() const { return fallback_count_; }
   /// Disturbance acceleration currently used, world frame [m/s^2].
   const Eigen::Vector3d& disturbance() const { return disturbance_world_; }
+  /// Estimated input bias of the attitude loop [roll, pitch command, rad].
+  const Eigen::Vector2d& attitudeBias() const { return attitude_bias_; }
   /// Predicted positions (world) at t, t + dt, ..., t + N dt of the last solve.
   const std::vector<Eigen::Vector3d>& predictedPositions() const { return predicted_world_; }
   /// Optimal input sequence of the last solve, heading frame, linear thrust (3N).
@@ -79,7 +81,7 @@ class LinearMpc {
   void buildCondensedProblem();
   void fillReferences(double time, double yaw);
   Eigen::Vector3d knownDisturbance(double time) const;
-  void estimateDisturbance(const Eigen::Vector3d& velocity, double time);
+  void estimateDisturbance(const MpcState& x0, const Eigen::Vector3d& velocity, double time);
   void predictDisturbance(const MpcState& x0, double yaw, const MpcInput& u, double time);
   MpcInput fallbackInput(const MpcState& x0) const;
 
@@ -117,6 +119,12 @@ class LinearMpc {
   MpcInput previous_input_;
   Eigen::Vector3d disturbance_world_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d measured_force_ = Eigen::Vector3d::Zero();
+  // Attitude-loop input bias [rad of command] (offset-free against a gain error).
+  Eigen::Vector2d attitude_bias_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d bias_angles_ = Eigen::Vector2d::Zero();
+  Eigen::Vector2d bias_inputs_ = Eigen::Vector2d::Zero();
+  double bias_time_ = 0.0;
+  bool has_bias_sample_ = false;
   double measured_force_time_ = -1e300;
   MpcSolveInfo info_;
   int fallback_count_ = 0;

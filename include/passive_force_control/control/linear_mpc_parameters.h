@@ -57,9 +57,11 @@ struct LinearMpcParameters {
 
   // Offset-free tracking.
   DisturbanceSource disturbance_source = DisturbanceSource::kObserver;
-  double observer_time_constant = 0.5;   // s, low-pass of the residual acceleration
-  double max_disturbance_accel = 6.0;    // m/s^2 per axis, estimates are clamped to this
-  double external_wrench_timeout = 0.2;  // s, older wrench -> internal observer takes over
+  double observer_time_constant = 0.5;       // s, low-pass of the residual acceleration
+  double max_disturbance_accel = 6.0;        // m/s^2 per axis, estimates are clamped to this
+  double external_wrench_timeout = 0.2;      // s, older wrench -> internal observer takes over
+  double attitude_bias_time_constant = 1.0;  // s, low-pass of the attitude-loop input bias
+  double max_attitude_bias = 0.1;            // rad, clamp of that estimate
 
   // Solver.
   MpcSolverType solver = MpcSolverType::kQpOases;
