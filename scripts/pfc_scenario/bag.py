@@ -59,3 +59,41 @@ def wait_for_sim_time(timeout_wall=60.0):
         if time.monotonic() > deadline:
             raise RuntimeError("no /clock after %.0f s: is the world running?" % timeout_wall)
         time.sleep(0.05)
+
+
+def step_lookup(t_src, v_src, t_dst):
+    """Zero-order hold of v_src (rows) at t_dst: the latest sample at or before each t_dst
+    (the first sample before the source starts). For discrete signals such as FSM states."""
+    v_src = np.asarray(v_src, dtype=float)
+    idx = np.clip(np.searchsorted(t_src, t_dst, side="right") - 1, 0, len(t_src) - 1)
+    return v_src[idx]
+
+
+def first_crossing(t, values, threshold, start=None):
+    """Time of the first sample with values > threshold (at or after `start`), else None."""
+    values = np.asarray(values, dtype=float)
+    sel = values > threshold
+    if start is not None:
+        sel &= np.asarray(t) >= start
+    idx = np.nonzero(sel)[0]
+    return float(t[idx[0]]) if len(idx) else None
+
+
+def centred_moving_average(t, values, window):
+    """Centred moving average of uniformly sampled rows over `window` seconds (an odd number of
+    samples, at least 1; shorter at the ends). No lag: for comparing an estimate with a truth
+    whose single samples alias a faster process (e.g. a wire's limit constraint chattering at
+    the physics rate between 100 Hz samples)."""
+    values = np.atleast_2d(np.asarray(values, dtype=float))
+    if len(t) < 2 or window <= 0.0:
+        return values.copy()
+    dt = float(np.median(np.diff(t)))
+    half = int(round(window / dt / 2.0))
+    if half < 1:
+        return values.copy()
+    kernel = np.ones(2 * half + 1)
+    counts = np.convolve(np.ones(len(t)), kernel, mode="same")
+    out = np.empty_like(values)
+    for j in range(values.shape[1]):
+        out[:, j] = np.convolve(values[:, j], kernel, mode="same") / counts
+    return out

@@ -1,0 +1,11 @@
+# sim_landing (paper V-D): driver parameters (launch args override some).
+start_position: [0.0, 0.0, 1.0]   # m, desired pose while the FSM calibrates and engages
+landing_target_z: 0.0             # m, end of the descent: below the resting height (0.045 m,
+                                  # prop-guard half-height) so the MPC keeps pressing down;
+                                  # not below 0: the MPC refuses references outside its flight
+                                  # volume (config/linear_mpc.yaml flight_volume_min z = 0)
+descent_speed: 0.3                # m/s
+descent_ramp_time: 0.5            # s, smooth speed changes at both ends
+contact_force_threshold: 0.5      # N, true F_z above this is touchdown (truth has no noise)
+observe_after_disengage: 3.0      # s on the ground after the FSM disengaged
+engage_timeout: 20.0              # s (sim) for the FSM to engage by itself

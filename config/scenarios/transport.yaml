@@ -1,0 +1,20 @@
+# Collaborative transport (paper VI-E): firefly1 (master) flies the path below as if alone;
+# firefly2 (slave) only knows the shared lift schedule and follows the master through the tube
+# (admittance k_x = k_y = 0, k_z = 10 N/m, config/admittance_slave.yaml). Positions in m, world
+# ENU; path offsets are relative to the master's start. Times in s of sim time.
+transport:
+  master: firefly1
+  slaves: [firefly2]
+  settle_time: 6.0          # hover with slack wires: the slaves' FSM calibrates and engages
+  lift_altitude: 1.8        # m, both vehicles climb to it (the tube leaves the floor)
+  lift_speed: 0.25          # m/s
+  hold_after_lift: 8.0      # s, steady carry: the slave's altitude loss is measured here
+  path:                     # the master's path, offsets from its start (x, y, z)
+    - {offset: [1.5, 0.0, 0.0], speed: 0.25, hold: 4.0}
+    - {offset: [1.5, 1.0, 0.0], speed: 0.25, hold: 4.0}
+    - {offset: [0.0, 1.0, 0.0], speed: 0.25, hold: 6.0}
+  publish_rate: 20.0        # Hz of sim time, desired poses
+  analysis:
+    goal_tolerance: 0.35    # m, payload centre's final horizontal distance from its goal
+    min_payload_height: 0.3 # m, the tube must be carried, not dragged
+    max_tilt_deg: 35.0      # no vehicle may tilt beyond this

@@ -1,0 +1,86 @@
+<!-- Wall collision (paper VI-C, Fig. 6-7), closed loop in the MuJoCo world: one Firefly with the
+     full stack (HardwareBridge, ForceEstimator, AdmittanceController with every axis disabled
+     but collision safety on, LinearMpc), mocap stand-in. Once the FSM has engaged, the driver
+     flies the vehicle at approach_speed toward the wall at y = -1.94 m; the impact drives the
+     estimated |F| past the FSM's collision threshold and the FSM switches to its pre-stored
+     safe position. Ends by itself; writes OUT_DIR/metrics.json (detection_latency_s,
+     peak_force_N, safe_retreat_m, ...), OUT_DIR/wall_collision.csv, .png and the bag.
+       roslaunch passive_force_control sim_wall_collision.launch out_dir:=/tmp/wall seed:=3 -->
+<launch>
+  <arg name="out_dir" default="$(find passive_force_control)/out/wall_collision"/>
+  <arg name="seed" default="1"/>
+  <arg name="estimator" default="mocap" doc="state estimate stand-in: mocap (paper) or vi"/>
+  <arg name="rviz" default="false"/>
+  <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 4.0)" doc="lockstep pacing (results do not depend on it); above ~5 the bag recorder drops messages"/>
+  <arg name="world_config" default="$(find passive_force_control)/config/scenes/wall_runup.yaml"/>
+  <arg name="admittance_config" default="$(find passive_force_control)/config/scenarios/admittance_wall.yaml" doc="collision threshold and the pre-stored safe position"/>
+  <arg name="estimator_config" default="$(eval find('passive_force_control') + ('/config/scenarios/force_estimator_mocap.yaml' if arg('estimator') == 'mocap' else '/config/force_estimator.yaml'))" doc="ForceEstimator YAML: its measurement noise is the stand-in's (mocap: config/scenarios/force_estimator_mocap.yaml)"/>
+  <arg name="scenario_config" default="$(find passive_force_control)/config/scenarios/wall_collision.yaml"/>
+  <arg name="approach_speed" default="1.2" doc="m/s toward the wall"/>
+  <arg name="lcm_url" default="udpm://239.255.76.67:7693?ttl=0" doc="own port: runs in parallel with other scenarios"/>
+  <arg name="shutdown_at_end" default="true" doc="false: the driver's end does not end the launch (rostest)"/>
+  <arg name="mav_name" default="firefly1"/>
+
+  <param name="/use_sim_time" value="true"/>
+  <node pkg="nodelet" type="nodelet" name="world_manager" args="manager" output="screen" required="true">
+    <param name="num_worker_threads" value="2"/>
+  </node>
+  <group ns="mujoco_world">
+    <param name="world_config" value="$(arg world_config)"/>
+    <param name="config_file" value="$(find passive_force_control)/config/world.yaml"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="estimator" value="$(arg estimator)"/>
+    <param name="lockstep" value="true"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="end_time" value="0"/>
+    <param name="lcm_url" value="$(arg lcm_url)"/>
+  </group>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find passive_force_control)/rviz/transport.rviz"/>
+
+  <!-- The vehicle's stack as in launch/vehicle.launch (one manager, the same include files),
+       composed here so that the estimator gets the mocap measurement noise. -->
+  <group ns="$(arg mav_name)">
+    <param name="mav_name" value="$(arg mav_name)"/>
+    <node pkg="nodelet" type="nodelet" name="$(arg mav_name)_manager" args="manager" output="screen" required="true">
+      <param name="num_worker_threads" value="2"/>
+    </node>
+    <include file="$(find passive_force_control)/launch/include/hardware_bridge.launch.xml">
+      <arg name="manager" value="$(arg mav_name)_manager"/>
+      <arg name="mav_name" value="$(arg mav_name)"/>
+      <arg name="lcm_url" value="$(arg lcm_url)"/>
+    </include>
+    <include file="$(find passive_force_control)/launch/include/force_estimator.launch.xml">
+      <arg name="manager" value="$(arg mav_name)_manager"/>
+      <arg name="mav_name" value="$(arg mav_name)"/>
+      <arg name="estimator_config" value="$(arg estimator_config)"/>
+    </include>
+    <include file="$(find passive_force_control)/launch/include/admittance.launch.xml">
+      <arg name="manager" value="$(arg mav_name)_manager"/>
+      <arg name="mav_name" value="$(arg mav_name)"/>
+      <arg name="admittance_config" value="$(arg admittance_config)"/>
+    </include>
+    <include file="$(find passive_force_control)/launch/include/linear_mpc.launch.xml">
+      <arg name="manager" value="$(arg mav_name)_manager"/>
+      <arg name="mav_name" value="$(arg mav_name)"/>
+    </include>
+  </group>
+
+  <node pkg="rosbag" type="record" name="wall_collision_recorder" output="log"
+        launch-prefix="bash -c 'mkdir -p $(arg out_dir) &amp;&amp; exec &quot;$0&quot; &quot;$@&quot;'"
+        args="-O $(arg out_dir)/wall_collision.bag /ground_truth/$(arg mav_name)/odometry
+              /ground_truth/$(arg mav_name)/external_wrench /$(arg mav_name)/external_wrench
+              /$(arg mav_name)/reference /$(arg mav_name)/status"/>
+
+  <node pkg="passive_force_control" type="scenario_wall_collision.py" name="wall_collision_driver"
+        output="screen" required="$(arg shutdown_at_end)">
+    <rosparam command="load" file="$(arg scenario_config)"/>
+    <param name="approach_speed" value="$(arg approach_speed)"/>
+    <param name="out_dir" value="$(arg out_dir)"/>
+    <param name="mav_name" value="$(arg mav_name)"/>
+    <param name="recorder" value="/wall_collision_recorder"/>
+    <param name="bag" value="$(arg out_dir)/wall_collision.bag"/>
+    <param name="world_manager" value="/world_manager"/>
+    <param name="world_nodelet" value="mujoco_world"/>
+  </node>
+</launch>

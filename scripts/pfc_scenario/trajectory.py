@@ -1,0 +1,82 @@
+"""Desired poses and straight-line desired trajectories for the admittance controller's inputs
+(`desired_pose`, `desired_trajectory`), stamped on sim time."""
+import math
+
+import numpy as np
+import rospy
+from geometry_msgs.msg import PoseStamped, Transform, Twist
+from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
+
+
+def pose(position, yaw=0.0, frame="world"):
+    msg = PoseStamped()
+    msg.header.frame_id = frame
+    msg.header.stamp = rospy.Time.now()
+    msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = [float(v) for v in position]
+    msg.pose.orientation.w = math.cos(yaw / 2.0)
+    msg.pose.orientation.z = math.sin(yaw / 2.0)
+    return msg
+
+
+def hold_publisher(mav, topic="desired_pose"):
+    """A latched desired-pose publisher in the vehicle namespace."""
+    return rospy.Publisher("/%s/%s" % (mav, topic), PoseStamped, queue_size=1, latch=True)
+
+
+def trapezoid(distance, speed, ramp_time):
+    """Arc length s(t), speed ds/dt of a move over `distance` at cruise `speed` with cosine speed
+    ramps of `ramp_time` at both ends (the speed is lowered for a short move). Returns
+    (duration, function t -> (s, ds))."""
+    if distance <= 0.0:
+        return 0.0, lambda t: (0.0, 0.0)
+    speed = min(speed, distance / ramp_time)  # ramps cover speed * ramp_time together
+    cruise = distance / speed - ramp_time
+    duration = cruise + 2.0 * ramp_time
+
+    def ramp(tau):  # distance and speed after tau in [0, ramp_time] of the speed-up
+        w = math.pi / ramp_time
+        return (speed * (tau / 2.0 - math.sin(w * tau) / (2.0 * w)),
+                speed * (1.0 - math.cos(w * tau)) / 2.0)
+
+    def at(t):
+        t = min(max(t, 0.0), duration)
+        if t <= ramp_time:
+            return ramp(t)
+        if t <= ramp_time + cruise:
+            return speed * ramp_time / 2.0 + speed * (t - ramp_time), speed
+        s_end, v_end = ramp(duration - t)
+        return distance - s_end, v_end
+
+    return duration, at
+
+
+def straight_line(start, end, speed, ramp_time, t0, yaw=0.0, dt=0.05, frame="world"):
+    """A MultiDOFJointTrajectory from `start` to `end` (world, m) starting at sim time t0.
+    Returns (message, duration)."""
+    start = np.asarray(start, dtype=float)
+    end = np.asarray(end, dtype=float)
+    delta = end - start
+    distance = float(np.linalg.norm(delta))
+    direction = delta / distance if distance > 0.0 else np.zeros(3)
+    duration, at = trapezoid(distance, speed, ramp_time)
+    msg = MultiDOFJointTrajectory()
+    msg.header.stamp = rospy.Time.from_sec(t0)
+    msg.header.frame_id = frame
+    msg.joint_names = ["base_link"]
+    n = max(int(math.ceil(duration / dt)), 1)
+    for i in range(n + 1):
+        t = duration * i / n
+        s, ds = at(t)
+        point = MultiDOFJointTrajectoryPoint()
+        tr = Transform()
+        tr.translation.x, tr.translation.y, tr.translation.z = start + s * direction
+        tr.rotation.w = math.cos(yaw / 2.0)
+        tr.rotation.z = math.sin(yaw / 2.0)
+        tw = Twist()
+        tw.linear.x, tw.linear.y, tw.linear.z = ds * direction
+        point.transforms = [tr]
+        point.velocities = [tw]
+        point.accelerations = [Twist()]
+        point.time_from_start = rospy.Duration.from_sec(t)
+        msg.points.append(point)
+    return msg, duration

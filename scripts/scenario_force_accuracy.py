@@ -1,0 +1,269 @@
+#!/usr/bin/env python3
+"""Driver of launch/sim_force_accuracy.launch: force-estimator accuracy (paper VI-B, Fig. 5,
+Table I).
+
+The vehicle hovers on the LinearMpc (admittance off, VI stand-in) while the world's scripted hand
+pulls a wire tied to its bottom. The hand moves a position, so the applied force is whatever the
+wire and the flight controller make of it: it is read from ground truth. This node sends the
+hover reference, loads the world once the recorder and the stack are up, runs until the hand's
+profile has ended (plus end_margin), stops the recorder and writes into ~out_dir:
+
+- rms_fx, rms_fy, rms_fz [N]: RMS of (estimate - truth) per world axis over
+  [analysis_start, end], the truth interpolated at each estimate's stamp (the estimate describes
+  the state at its stamp; with the VI stand-in that is ~15 ms before it is published);
+  the truth averaged over ~truth_average_window (centred) because its single samples alias the
+  wire's constraint chatter; rms_f*_instantaneous against the raw samples;
+  samples where the wire snaps between slack and taut within that window are left out
+  (truth_chatter_fraction; rms_f*_all keeps them);
+- rms_fx_pull, ...: the same over the samples where the wire pulls (|F_true| > threshold);
+- peak_true_fx_N, ...: largest |F_true| per axis (the pulls happened), estimate_coverage (the
+  fraction of 100 Hz estimate samples present: the estimator publishes only while valid);
+- hover_pos_rms_m: the true hover error, for context.
+"""
+import math
+import os
+import sys
+
+import numpy as np
+import rospy
+import yaml
+from geometry_msgs.msg import PoseStamped
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from pfc_scenario import bag as pbag  # noqa: E402
+from pfc_scenario import outputs  # noqa: E402
+from pfc_scenario import stack  # noqa: E402
+
+TAG = "force_accuracy"
+
+
+class HandCycle:
+    """The hand actor's keyframes: when the pulls start and end, and the repeat period."""
+
+    def __init__(self, world_config_path, target="hand"):
+        with open(world_config_path) as f:
+            root = yaml.safe_load(f)
+        world = root.get("world", root)
+        actors = [a for a in world.get("actors", []) or [] if a.get("target") == target]
+        if not actors:
+            raise RuntimeError("%s has no actor driving '%s'" % (world_config_path, target))
+        prof = actors[0]["profile"]
+        times = np.asarray(prof["times"], dtype=float)
+        values = np.asarray(prof["values"], dtype=float)
+        moving = np.nonzero(np.linalg.norm(np.diff(values, axis=0), axis=1) > 1e-9)[0]
+        if len(moving) == 0:
+            raise RuntimeError("the hand never moves in %s" % world_config_path)
+        self.first_move = float(times[moving[0]])
+        self.last_move = float(times[moving[-1] + 1])
+        self.period = float(prof.get("period", 0.0))
+
+
+def wire_chatter(t, f, window, pull_threshold, slack=0.05):
+    """Samples whose centred `window` holds both a slack (|F| <= slack N) and a pulling
+    (|F| > pull_threshold) ground-truth sample: the wire snaps between them faster than the
+    truth is sampled."""
+    n = np.linalg.norm(f, axis=1)
+    dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.01
+    half = max(int(round(window / dt / 2.0)), 1)
+    kernel = np.ones(2 * half + 1)
+    has_slack = np.convolve((n <= slack).astype(float), kernel, mode="same") > 0
+    has_pull = np.convolve((n > pull_threshold).astype(float), kernel, mode="same") > 0
+    return has_slack & has_pull
+
+
+def pose_msg(position, yaw):
+    msg = PoseStamped()
+    msg.header.frame_id = "world"
+    msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = position
+    msg.pose.orientation.w = math.cos(yaw / 2.0)
+    msg.pose.orientation.z = math.sin(yaw / 2.0)
+    return msg
+
+
+def main():
+    rospy.init_node("force_accuracy_driver")
+    out_dir = rospy.get_param("~out_dir")
+    mav = rospy.get_param("~mav_name", "firefly1")
+    world_config = rospy.get_param("~world_config")
+    hover = [float(v) for v in rospy.get_param("~hover_position", [0.0, 0.0, 1.6])]
+    yaw = float(rospy.get_param("~hover_yaw", 0.0))
+    analysis_start = float(rospy.get_param("~analysis_start", 2.0))
+    end_margin = float(rospy.get_param("~end_margin", 3.0))
+    pull_threshold = float(rospy.get_param("~pull_force_threshold", 0.5))
+    truth_window = float(rospy.get_param("~truth_average_window", 0.1))
+    recorder = rospy.get_param("~recorder", "/force_accuracy_recorder")
+    bag_path = rospy.get_param("~bag", os.path.join(out_dir, "force_accuracy.bag"))
+    if len(hover) != 3 or not all(math.isfinite(v) for v in hover + [yaw]):
+        raise RuntimeError("hover_position must be 3 finite numbers, hover_yaw finite")
+    if not (analysis_start >= 0.0 and end_margin > 0.0 and pull_threshold > 0.0
+            and 0.0 <= truth_window <= 1.0):
+        raise RuntimeError("need analysis_start >= 0, end_margin > 0, pull_force_threshold > 0, "
+                           "0 <= truth_average_window <= 1 s")
+    hand = HandCycle(world_config)
+    duration = hand.last_move + end_margin
+    if analysis_start >= duration:
+        raise RuntimeError("analysis_start %.2f is after the end %.2f" % (analysis_start, duration))
+    if hand.period > 0.0 and duration > hand.period + hand.first_move:
+        raise RuntimeError("end_margin runs into the next cycle's pull (period %.1f s)" % hand.period)
+    os.makedirs(out_dir, exist_ok=True)
+    stale = os.path.join(out_dir, "metrics.json")
+    if os.path.exists(stale):
+        os.remove(stale)
+
+    pub = rospy.Publisher("/%s/reference" % mav, PoseStamped, queue_size=1, latch=True)
+    pub.publish(pose_msg(hover, yaw))
+    truth_topic = "/ground_truth/%s/external_wrench" % mav
+    stack.wait_for_vehicle_stack(mav, ("reference", "rotor_speeds", "command/attitude_thrust"),
+                                 recorder, truth_topic)
+    stack.wait_for_publisher_connections(pub)
+    rospy.loginfo("%s: stack up; loading the world", TAG)
+    world = stack.start_world(rospy.get_param("~world_manager", "/world_manager"),
+                              rospy.get_param("~world_nodelet", "mujoco_world"))
+    try:
+        pbag.wait_for_sim_time()
+        # The world runs at many times real time from its first step: measure from the first
+        # pull cycle that starts after the recorder really receives the world's topics.
+        for topic in (truth_topic, "/%s/external_wrench" % mav):
+            stack.wait_until_connected(recorder, topic)
+        now = rospy.Time.now().to_sec()
+        if hand.period > 0.0:
+            origin = math.ceil((now + 0.5 - analysis_start) / hand.period) * hand.period
+        elif now + 0.5 < analysis_start:
+            origin = 0.0
+        else:
+            raise RuntimeError("the recorder connected at %.2f s, after analysis_start, and the "
+                               "scene's hand profile does not repeat (period 0)" % now)
+        end_time = origin + duration
+        rospy.loginfo("%s: recording; cycle starts at %.2f s, running until %.2f s (sim)", TAG,
+                      origin, end_time)
+        finished = stack.run_until(end_time, world, TAG)
+    finally:
+        stack.stop_world(world)
+    if not finished:
+        return
+    pbag.stop_recorder(recorder, bag_path)
+    metrics = analyse(bag_path, mav, hover, origin, analysis_start, duration, pull_threshold,
+                      truth_window, out_dir)
+    path = outputs.write_metrics(out_dir, metrics)
+    rospy.loginfo("%s: metrics written to %s: %s", TAG, path,
+                  ", ".join("%s=%.4g" % kv for kv in sorted(metrics.items())))
+
+
+def analyse(bag_path, mav, hover, origin, analysis_start, end_time, pull_threshold, truth_window,
+            out_dir):
+    """Times relative to the cycle start `origin` (sim time)."""
+    est_topic = "/%s/external_wrench" % mav
+    true_topic = "/ground_truth/%s/external_wrench" % mav
+    odom_topic = "/ground_truth/%s/odometry" % mav
+    force = lambda m: [m.wrench.force.x, m.wrench.force.y, m.wrench.force.z]  # noqa: E731
+    data = pbag.read_topics(bag_path, {
+        est_topic: force,
+        true_topic: force,
+        odom_topic: lambda m: [m.pose.pose.position.x, m.pose.pose.position.y,
+                               m.pose.pose.position.z],
+    })
+    t_true, f_true_raw = data[true_topic]
+    t_est, f_est = data[est_topic]
+    t_odom, p_odom = data[odom_topic]
+    t_true, t_est, t_odom = t_true - origin, t_est - origin, t_odom - origin
+    if len(t_true) < 100 or len(t_est) < 100:
+        raise RuntimeError("too few samples in %s: %d truth, %d estimates"
+                           % (bag_path, len(t_true), len(t_est)))
+    if t_true[0] > analysis_start:
+        raise RuntimeError("the recording starts at %.2f s, after analysis_start" % t_true[0])
+    sel = (t_est >= analysis_start) & (t_est <= end_time)
+    t = t_est[sel]
+    f_est = f_est[sel]
+    # The world's truth is the constraint force at each 100 Hz sample instant; a taut wire's
+    # limit constraint chatters between 0 and about twice its mean within the 1 kHz physics
+    # steps, so single samples alias. The motion (and hence the estimate) follows the mean:
+    # the headline RMS compares with the truth averaged over truth_window (centred, no lag);
+    # the *_instantaneous RMS with the raw samples.
+    f_true_inst = pbag.resample(t_true, f_true_raw, t)
+    f_true = pbag.resample(t_true, pbag.centred_moving_average(t_true, f_true_raw, truth_window), t)
+    # Where the wire snaps between slack and taut from one 100 Hz sample to the next, even the
+    # mean of the samples is aliased (not the force that moved the vehicle): those samples are
+    # flagged and left out of the headline RMS (rms_f*_all keeps them; truth_chatter_fraction
+    # says how much was left out).
+    chatter_src = wire_chatter(t_true, f_true_raw, truth_window, pull_threshold)
+    chatter = pbag.step_lookup(t_true, chatter_src.astype(float), t) > 0.5
+    p = pbag.resample(t_odom, p_odom, t)
+    ok = np.all(np.isfinite(f_true), axis=1)
+    t, f_est, f_true, f_true_inst, p = t[ok], f_est[ok], f_true[ok], f_true_inst[ok], p[ok]
+    chatter = chatter[ok]
+    clean = ~chatter
+    err_all = f_est - f_true
+    rms_all = np.sqrt(np.mean(err_all ** 2, axis=0))
+    rms_inst = np.sqrt(np.mean((f_est - f_true_inst) ** 2, axis=0))
+    err = err_all[clean]
+    f_true_clean = f_true[clean]
+    rms = np.sqrt(np.mean(err ** 2, axis=0))
+    in_window = (t_true >= analysis_start) & (t_true <= end_time)
+    pulling = np.linalg.norm(f_true_clean, axis=1) > pull_threshold
+    rms_pull = np.sqrt(np.mean(err[pulling] ** 2, axis=0)) if np.any(pulling) else rms * np.nan
+    expected = (end_time - analysis_start) * 100.0
+    metrics = {
+        "rms_fx": rms[0], "rms_fy": rms[1], "rms_fz": rms[2],
+        "rms_fx_all": rms_all[0], "rms_fy_all": rms_all[1], "rms_fz_all": rms_all[2],
+        "truth_chatter_fraction": float(np.mean(chatter)),
+        "rms_fx_instantaneous": rms_inst[0], "rms_fy_instantaneous": rms_inst[1],
+        "rms_fz_instantaneous": rms_inst[2],
+        "truth_average_window_s": truth_window,
+        "rms_fx_pull": rms_pull[0], "rms_fy_pull": rms_pull[1], "rms_fz_pull": rms_pull[2],
+        "mean_error_fx": float(np.mean(err[:, 0])), "mean_error_fy": float(np.mean(err[:, 1])),
+        "mean_error_fz": float(np.mean(err[:, 2])),
+        "peak_true_fx_N": float(np.max(np.abs(f_true[:, 0]))),
+        "peak_true_fy_N": float(np.max(np.abs(f_true[:, 1]))),
+        "peak_true_fz_N": float(np.max(np.abs(f_true[:, 2]))),
+        "pull_fraction": float(np.mean(pulling)),
+        "estimate_coverage": min(len(t) / expected, 1.0),
+        "truth_coverage": min(np.count_nonzero(in_window) / expected, 1.0),
+        "samples": float(len(t)),
+        "hover_pos_rms_m": float(np.sqrt(np.mean(np.sum((p - np.asarray(hover)) ** 2, axis=1)))),
+        "cycle_start_s": origin,
+        "analysis_start_s": analysis_start,
+        "analysis_end_s": end_time,
+    }
+    for key in [k for k, v in metrics.items() if not math.isfinite(v)]:
+        rospy.logwarn("%s: metric %s is not finite (missing data): left out", TAG, key)
+        metrics.pop(key)
+    cols = {"t": t}
+    for j, axis in enumerate("xyz"):
+        cols["force_true_" + axis] = f_true[:, j]
+    for j, axis in enumerate("xyz"):
+        cols["force_true_instantaneous_" + axis] = f_true_inst[:, j]
+    for j, axis in enumerate("xyz"):
+        cols["force_est_" + axis] = f_est[:, j]
+    for j, axis in enumerate("xyz"):
+        cols["position_" + axis] = p[:, j]
+    cols["truth_chatter"] = chatter.astype(float)
+    outputs.write_csv(os.path.join(out_dir, "force_accuracy.csv"), cols)
+    plot(out_dir, t, f_true, f_true_inst, f_est, rms, truth_window, chatter)
+    return metrics
+
+
+def plot(out_dir, t, f_true, f_true_inst, f_est, rms, truth_window, chatter):
+    plt = outputs.figure()
+    fig, axes = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
+    for j, axis in enumerate("xyz"):
+        ax = axes[j]
+        ax.plot(t, f_true_inst[:, j], color="0.75", lw=0.6, label="true, 100 Hz samples")
+        ax.plot(t, f_true[:, j], "k", lw=1.0, label="true, %.2f s mean" % truth_window)
+        ax.plot(t, f_est[:, j], "C%d" % j, lw=0.8, label="estimated")
+        ax.fill_between(t, 0, 1, where=chatter, color="C3", alpha=0.12, lw=0,
+                        transform=ax.get_xaxis_transform(), label="wire chatter (excluded)")
+        ax.set_ylabel("F_%s [N]" % axis)
+        ax.set_title("RMS error %.3f N" % rms[j], fontsize=9, loc="right")
+        ax.grid(True)
+        ax.legend(loc="upper left", fontsize=8)
+    axes[-1].set_xlabel("time from the cycle start [s]")
+    fig.suptitle("force_accuracy (paper VI-B, Fig. 5): hover, wire pulled by the hand")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "force_accuracy.png"), dpi=100)
+
+
+if __name__ == "__main__":
+    try:
+        main()
+    except rospy.ROSInterruptException:
+        pass
