@@ -1,4 +1,4 @@
-#!/usr/bin/env python3
+#!/usr/bin/python3
 """Scenario driver of launch/sim_hover.launch (linear MPC closed loop in the MuJoCo world).
 
 Sends the references (take off along a reference_trajectory, hover at ~hover_height, a step of
@@ -67,6 +67,7 @@ class Driver:
         self.origin = 0.0  # sim time of the scenario's t = 0 (a start of the pull's cycle)
         self.recording = True
         self.rows = []
+        self.est_rows = []
         self.truth = None
         self.estimate = None
         self.command = None
@@ -81,14 +82,18 @@ class Driver:
                          queue_size=100)
         rospy.Subscriber("/ground_truth/%s/external_wrench" % self.mav, WrenchStamped,
                          lambda m: setattr(self, "wrench", m), queue_size=100)
-        # The vehicle's own topics are sampled at 20 Hz (sim) for the plot only: a Python node
-        # cannot take every 100 Hz message at a high real-time factor.
-        rospy.Subscriber(ns + "/odometry", Odometry, self.on_estimate, queue_size=1)
+        # The command is sampled for the plot only (latest value); the state estimate is kept
+        # with its own stamps: the controller's tracking is judged on what it can know.
+        rospy.Subscriber(ns + "/odometry", Odometry, self.on_estimate, queue_size=500)
         rospy.Subscriber(ns + "/command/attitude_thrust", AttitudeThrust, self.on_command,
                          queue_size=1)
 
     def on_estimate(self, msg):
         self.estimate = msg
+        if self.reference is not None and self.recording:
+            p = msg.pose.pose.position
+            self.est_rows.append([msg.header.stamp.to_sec() - self.origin, 0.0, 0.0, 0.0,
+                                  p.x, p.y, p.z])
 
     def on_command(self, msg):
         self.command = msg
@@ -213,8 +218,9 @@ class Driver:
         wall_elapsed = time.time() - wall_start
         self.write(sim_elapsed / max(wall_elapsed, 1e-9))
 
-    def metrics(self, rtf):
-        rows = self.rows
+    def tracking(self, rows):
+        """Hover RMS, step settling and overshoot, steady pull error of one position series
+        (rows: [t, ref_x, ref_y, ref_z, x, y, z, ...])."""
         step_time = self.step_sent if self.step_sent is not None else self.step_time
 
         def error(r):
@@ -232,25 +238,56 @@ class Driver:
         if steady:
             mean = [sum(r[4 + i] - r[1 + i] for r in steady) / len(steady) for i in range(3)]
             pull_error = math.sqrt(sum(m * m for m in mean))
-            pull_force = sum(math.sqrt(r[13]**2 + r[14]**2) for r in steady) / len(steady)
         else:
-            pull_error, pull_force = float("nan"), float("nan")
+            pull_error = float("nan")
+        return hover_rms, settle, max(overshoot, 0.0), pull_error
+
+    def metrics(self, rtf):
+        rows = self.rows
+        hover, settle, overshoot, pull = self.tracking(rows)
+        hover_e, settle_e, overshoot_e, pull_e = self.tracking(self.est_rows)
+        steady = [r for r in rows if self.pull_start + self.pull_settle <= r[0] < self.pull_end]
+        pull_force = sum(math.sqrt(r[13]**2 + r[14]**2) for r in steady) / len(steady) \
+            if steady else float("nan")
         max_tilt = max((max(abs(r[10]), abs(r[11])) for r in rows), default=0.0)
+        step_time = self.step_sent if self.step_sent is not None else self.step_time
+        # The estimator's own offset during the hover (vi: a random walk since the world
+        # started), and the true hover error without it: what the controller makes of it.
+        lo, hi = self.hover_window
+        truth_h = [r for r in rows if lo <= r[0] < hi]
+        est_h = [r for r in self.est_rows if lo <= r[0] < hi]
+        if truth_h and est_h:
+            offset = [sum(r[4 + i] for r in est_h) / len(est_h) -
+                      sum(r[4 + i] for r in truth_h) / len(truth_h) for i in range(3)]
+            debiased = math.sqrt(sum(sum((r[4 + i] - r[1 + i] + offset[i])**2 for i in range(3))
+                                     for r in truth_h) / len(truth_h))
+        else:
+            offset, debiased = [float("nan")] * 3, float("nan")
         return {
-            "hover_pos_rms_m": hover_rms,
+            "hover_pos_rms_debiased_m": debiased,
+            "hover_estimator_offset_m": math.sqrt(sum(o * o for o in offset)),
+            # Ground truth (what the vehicle physically did; includes estimator errors).
+            "hover_pos_rms_m": hover,
             "step_settle_s": settle,
-            "step_overshoot_frac": max(overshoot, 0.0),
-            "pull_steady_error_m": pull_error,
+            "step_overshoot_frac": overshoot,
+            "pull_steady_error_m": pull,
+            # The same on the vehicle's own state estimate (the controller's tracking).
+            "hover_pos_rms_est_m": hover_e,
+            "step_settle_est_s": settle_e,
+            "step_overshoot_est_frac": overshoot_e,
+            "pull_steady_error_est_m": pull_e,
             "pull_true_horizontal_force_N": pull_force,
             "real_time_factor": rtf,
             "max_tilt_command_deg": math.degrees(max_tilt),
             "samples": len(rows),
+            "samples_estimate": len(self.est_rows),
             "step_sent_late_s": step_time - self.step_time,
         }
 
     def write(self, rtf):
         self.rows = sorted(self.rows)  # recording has stopped; a stable copy in time order
-        for r in self.rows:
+        self.est_rows = sorted(self.est_rows)
+        for r in self.rows + self.est_rows:
             r[1:4] = self.reference_at(r[0])
         os.makedirs(self.out_dir, exist_ok=True)
         header = ["t", "ref_x", "ref_y", "ref_z", "x", "y", "z", "est_x", "est_y", "est_z",
