@@ -9,10 +9,12 @@ transport:
   lift_altitude: 1.8        # m, both vehicles climb to it (the tube leaves the floor)
   lift_speed: 0.25          # m/s
   hold_after_lift: 8.0      # s, steady carry: the slave's altitude loss is measured here
-  path:                     # the master's path, offsets from its start (x, y, z)
-    - {offset: [1.5, 0.0, 0.0], speed: 0.25, hold: 4.0}
-    - {offset: [1.5, 1.0, 0.0], speed: 0.25, hold: 4.0}
-    - {offset: [0.0, 1.0, 0.0], speed: 0.25, hold: 6.0}
+  # The master's path, offsets from its start (x, y, z). The master starts at the -x end of the
+  # tube and pulls: first away from the slave, then sideways (the tube swings round), then on.
+  path:
+    - {offset: [-1.5, 0.0, 0.0], speed: 0.25, hold: 4.0}
+    - {offset: [-1.5, 1.0, 0.0], speed: 0.25, hold: 4.0}
+    - {offset: [-2.5, 1.0, 0.0], speed: 0.25, hold: 8.0}
   publish_rate: 20.0        # Hz of sim time, desired poses
   analysis:
     goal_tolerance: 0.35    # m, payload centre's final horizontal distance from its goal

@@ -100,17 +100,26 @@ class PaperScenario(unittest.TestCase):
 
     def check_landing(self):
         m = self.m
-        self.need("disengage_delay_s", "reference_drift_m", "stayed_idle",
-                  "max_climb_after_disengage_m", "offset_after_disengage_m")
+        self.need("disengage_delay_s", "disengage_after_fbar_s", "fbar_after_touchdown_s",
+                  "reference_drift_m", "stayed_idle", "max_climb_after_disengage_m",
+                  "offset_after_disengage_m")
         adm = admittance_section(rospy.get_param("~admittance_config"))
         t_landing = float(adm["landing"]["duration"])
         period = 1.0 / float(adm["control_rate"])
-        # F_z must stay above F_bar for T_landing after the contact: never earlier than that.
-        self.assertGreaterEqual(m["disengage_delay_s"], t_landing - period)
-        self.assertLessEqual(m["disengage_delay_s"], t_landing + 0.1)
+        # The FSM: F_z above F_bar for T_landing disengages, exact to a control step and never
+        # earlier (paper V-D).
+        self.assertGreaterEqual(m["disengage_after_fbar_s"], t_landing - period)
+        self.assertLessEqual(m["disengage_after_fbar_s"], t_landing + 0.1)
+        # From the true touchdown: the ground reaction has to reach F_bar first, then T_landing.
+        self.assertGreaterEqual(m["fbar_after_touchdown_s"], 0.0)
+        self.assertAlmostEqual(m["disengage_delay_s"],
+                               m["fbar_after_touchdown_s"] + m["disengage_after_fbar_s"],
+                               delta=1e-6)
         self.assertEqual(m["stayed_idle"], 1.0)
-        # Disengaged, the vehicle stays down (the restored offset does not lift it again).
+        # Disengaged, the vehicle stays down (the restored offset does not lift it again), and
+        # the offset is back to (about) where it was when F_z first crossed F_bar.
         self.assertLessEqual(m["max_climb_after_disengage_m"], 0.05)
+        self.assertLessEqual(m["offset_after_disengage_m"], m["reference_drift_m"] + 0.01)
 
 
 if __name__ == "__main__":

@@ -1,0 +1,90 @@
+<!-- Landing detection and auto-disengagement (paper V-D), closed loop in the MuJoCo world: one
+     Firefly with the full stack (HardwareBridge, ForceEstimator, AdmittanceController as a
+     transport slave: compliant x/y, k_z = 10 N/m; LinearMpc), VI stand-in. Once the FSM has
+     engaged by itself, the driver sends a descent to below the floor; on the ground the
+     estimated F_z exceeds F_bar and after T_landing the FSM disengages (IDLE) and restores the
+     offset. Ends by itself; writes OUT_DIR/metrics.json (disengage_delay_s,
+     reference_drift_m, ...), OUT_DIR/landing.csv, OUT_DIR/landing.png and the bag.
+       roslaunch passive_force_control sim_landing.launch out_dir:=/tmp/landing seed:=3 -->
+<launch>
+  <arg name="out_dir" default="$(find passive_force_control)/out/landing"/>
+  <arg name="seed" default="1"/>
+  <arg name="estimator" default="vi" doc="state estimate stand-in: vi or mocap"/>
+  <arg name="rviz" default="false"/>
+  <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 4.0)" doc="lockstep pacing (results do not depend on it); above ~5 the bag recorder drops messages"/>
+  <arg name="world_config" default="$(find passive_force_control)/config/scenes/landing_pad.yaml"/>
+  <arg name="admittance_config" default="$(find passive_force_control)/config/scenarios/admittance_landing.yaml" doc="F_bar and T_landing (landing.force_threshold, landing.duration)"/>
+  <arg name="estimator_config" default="$(eval find('passive_force_control') + ('/config/scenarios/force_estimator_mocap.yaml' if arg('estimator') == 'mocap' else '/config/force_estimator.yaml'))" doc="ForceEstimator YAML: its measurement noise is the stand-in's"/>
+  <arg name="disturbance_source" default="external_wrench" doc="LinearMpc offset-free source: external_wrench (the estimator's: the ground reaction is compensated, so the vehicle settles onto the floor) | observer | none"/>
+  <arg name="scenario_config" default="$(find passive_force_control)/config/scenarios/landing.yaml"/>
+  <arg name="descent_speed" default="0.3" doc="m/s"/>
+  <arg name="lcm_url" default="udpm://239.255.76.67:7695?ttl=0" doc="own port: runs in parallel with other scenarios"/>
+  <arg name="shutdown_at_end" default="true" doc="false: the driver's end does not end the launch (rostest)"/>
+  <arg name="mav_name" default="firefly1"/>
+
+  <param name="/use_sim_time" value="true"/>
+  <node pkg="nodelet" type="nodelet" name="world_manager" args="manager" output="screen" required="true">
+    <param name="num_worker_threads" value="2"/>
+  </node>
+  <group ns="mujoco_world">
+    <param name="world_config" value="$(arg world_config)"/>
+    <param name="config_file" value="$(find passive_force_control)/config/world.yaml"/>
+    <param name="seed" value="$(arg seed)"/>
+    <param name="estimator" value="$(arg estimator)"/>
+    <param name="lockstep" value="true"/>
+    <param name="real_time_factor" value="$(arg real_time_factor)"/>
+    <param name="end_time" value="0"/>
+    <param name="lcm_url" value="$(arg lcm_url)"/>
+  </group>
+  <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
+        args="-d $(find passive_force_control)/rviz/transport.rviz"/>
+
+  <!-- The vehicle's stack as in launch/vehicle.launch (one manager, the same include files),
+       composed here so that the estimator gets the measurement noise of the stand-in and the MPC
+       the disturbance source of this scenario. -->
+  <group ns="$(arg mav_name)">
+    <param name="mav_name" value="$(arg mav_name)"/>
+    <node pkg="nodelet" type="nodelet" name="$(arg mav_name)_manager" args="manager" output="screen" required="true">
+      <param name="num_worker_threads" value="2"/>
+    </node>
+    <include file="$(find passive_force_control)/launch/include/hardware_bridge.launch.xml">
+      <arg name="manager" value="$(arg mav_name)_manager"/>
+      <arg name="mav_name" value="$(arg mav_name)"/>
+      <arg name="lcm_url" value="$(arg lcm_url)"/>
+    </include>
+    <include file="$(find passive_force_control)/launch/include/force_estimator.launch.xml">
+      <arg name="manager" value="$(arg mav_name)_manager"/>
+      <arg name="mav_name" value="$(arg mav_name)"/>
+      <arg name="estimator_config" value="$(arg estimator_config)"/>
+    </include>
+    <include file="$(find passive_force_control)/launch/include/admittance.launch.xml">
+      <arg name="manager" value="$(arg mav_name)_manager"/>
+      <arg name="mav_name" value="$(arg mav_name)"/>
+      <arg name="admittance_config" value="$(arg admittance_config)"/>
+    </include>
+    <include file="$(find passive_force_control)/launch/include/linear_mpc.launch.xml">
+      <arg name="manager" value="$(arg mav_name)_manager"/>
+      <arg name="mav_name" value="$(arg mav_name)"/>
+      <arg name="disturbance_source" value="$(arg disturbance_source)"/>
+    </include>
+  </group>
+
+  <node pkg="rosbag" type="record" name="landing_recorder" output="log"
+        launch-prefix="bash -c 'mkdir -p $(arg out_dir) &amp;&amp; exec &quot;$0&quot; &quot;$@&quot;'"
+        args="-O $(arg out_dir)/landing.bag /ground_truth/$(arg mav_name)/odometry
+              /ground_truth/$(arg mav_name)/external_wrench /$(arg mav_name)/external_wrench
+              /$(arg mav_name)/reference /$(arg mav_name)/status"/>
+
+  <node pkg="passive_force_control" type="scenario_landing.py" name="landing_driver"
+        output="screen" required="$(arg shutdown_at_end)">
+    <rosparam command="load" file="$(arg scenario_config)"/>
+    <param name="descent_speed" value="$(arg descent_speed)"/>
+    <param name="admittance_config" value="$(arg admittance_config)"/>
+    <param name="out_dir" value="$(arg out_dir)"/>
+    <param name="mav_name" value="$(arg mav_name)"/>
+    <param name="recorder" value="/landing_recorder"/>
+    <param name="bag" value="$(arg out_dir)/landing.bag"/>
+    <param name="world_manager" value="/world_manager"/>
+    <param name="world_nodelet" value="mujoco_world"/>
+  </node>
+</launch>
