@@ -9,10 +9,14 @@ admittance:
   max_translational_speed: 1.0   # m/s, norm of the x, y, z reference rate
   max_reference_lead: 0.3        # m, the reference never runs further ahead of the vehicle
   axes:
-    x:   {enabled: true, virtual_mass: 1.5, damping: 4.0, stiffness: 0.0,
-          threshold_on: 1.0, threshold_off: 0.6, max_deviation: 5.0, max_speed: 1.0}
-    y:   {enabled: true, virtual_mass: 1.5, damping: 4.0, stiffness: 0.0,
-          threshold_on: 1.0, threshold_off: 0.6, max_deviation: 5.0, max_speed: 1.0}
+    # k = 0: under a constant force the reference moves at F / c. c = 2 N s/m lets the slave
+    # keep up with a master flying 0.25 m/s at 0.5 N, i.e. its wire ~15 deg off vertical under
+    # its ~1.8 N share of the tube's weight; thresholds sit above the VI estimate's noise
+    # (~0.15 N RMS) and below that working force.
+    x:   {enabled: true, virtual_mass: 1.0, damping: 2.0, stiffness: 0.0,
+          threshold_on: 0.5, threshold_off: 0.3, max_deviation: 5.0, max_speed: 1.0}
+    y:   {enabled: true, virtual_mass: 1.0, damping: 2.0, stiffness: 0.0,
+          threshold_on: 0.5, threshold_off: 0.3, max_deviation: 5.0, max_speed: 1.0}
     # critically damped: damping = 2 sqrt(k m) = 7.75
     z:   {enabled: true, virtual_mass: 1.5, damping: 7.75, stiffness: 10.0,
           threshold_on: 1.0, threshold_off: 0.6, max_deviation: 0.5, max_speed: 0.5}

@@ -1,0 +1,59 @@
+<!-- Collaborative transport (paper VI-E) in the MuJoCo world: firefly1 (master) and firefly2
+     (slave, admittance k_x = k_y = 0, k_z = 10 N/m) carry the 1.2 m / 370 g tube on nylon wires,
+     with VI state-estimate stand-ins. No topic is shared between the vehicles. Ends by itself and
+     writes out_dir/metrics.json, transport.csv, transport_xy.png, transport_slave.png.
+       roslaunch passive_force_control sim_transport.launch out_dir:=/tmp/transport seed:=3 -->
+<launch>
+  <arg name="out_dir" default="/tmp/pfc_transport"/>
+  <arg name="seed" default="1"/>
+  <arg name="rviz" default="false"/>
+  <arg name="estimator" default="vi" doc="state-estimate stand-in: vi (paper) or mocap"/>
+  <arg name="scenario_config" default="$(find passive_force_control)/config/scenarios/transport.yaml"/>
+  <arg name="world_config" default="$(find passive_force_control)/config/scenes/transport.yaml"/>
+  <arg name="master_admittance_config" default="$(find passive_force_control)/config/admittance_master.yaml"/>
+  <arg name="slave_admittance_config" default="$(find passive_force_control)/config/admittance_slave.yaml"/>
+  <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
+  <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 4.0)"
+       doc="lockstep pacing: results do not depend on it; 0 = as fast as possible (the bag recorder may then drop messages on a loaded machine)"/>
+  <arg name="driver_required" default="true" doc="the launch ends when the driver is done (false inside rostest)"/>
+
+  <include file="$(find passive_force_control)/launch/world.launch">
+    <arg name="world_config" value="$(arg world_config)"/>
+    <arg name="seed" value="$(arg seed)"/>
+    <arg name="estimator" value="$(arg estimator)"/>
+    <arg name="lcm_url" value="$(arg lcm_url)"/>
+    <arg name="rviz" value="$(arg rviz)"/>
+    <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+  </include>
+  <include file="$(find passive_force_control)/launch/vehicle.launch">
+    <arg name="mav_name" value="firefly1"/>
+    <arg name="role" value="master"/>
+    <arg name="admittance_config" value="$(arg master_admittance_config)"/>
+    <arg name="lcm_url" value="$(arg lcm_url)"/>
+  </include>
+  <include file="$(find passive_force_control)/launch/vehicle.launch">
+    <arg name="mav_name" value="firefly2"/>
+    <arg name="role" value="slave"/>
+    <arg name="admittance_config" value="$(arg slave_admittance_config)"/>
+    <arg name="lcm_url" value="$(arg lcm_url)"/>
+  </include>
+
+  <node pkg="rosbag" type="record" name="transport_recorder" output="log"
+        launch-prefix="bash -c 'mkdir -p $(arg out_dir) &amp;&amp; exec &quot;$0&quot; &quot;$@&quot;'"
+        args="-O $(arg out_dir)/transport.bag --tcpnodelay
+              /ground_truth/payload/pose /ground_truth/wire_tensions
+              /ground_truth/firefly1/odometry /ground_truth/firefly2/odometry
+              /ground_truth/firefly1/external_wrench /ground_truth/firefly2/external_wrench
+              /firefly1/external_wrench /firefly2/external_wrench
+              /firefly1/desired_pose /firefly2/desired_pose
+              /firefly1/reference /firefly2/reference
+              /firefly1/status /firefly2/status"/>
+  <node pkg="passive_force_control" type="scenario_transport.py" name="transport_driver"
+        output="screen" required="$(arg driver_required)">
+    <param name="config" value="$(arg scenario_config)"/>
+    <param name="slave_admittance_config" value="$(arg slave_admittance_config)"/>
+    <param name="out_dir" value="$(arg out_dir)"/>
+    <param name="bag" value="$(arg out_dir)/transport.bag"/>
+    <param name="recorder" value="/transport_recorder"/>
+  </node>
+</launch>

@@ -1,0 +1,312 @@
+#!/usr/bin/env python3
+"""Driver and judge of the collaborative transport scenario (paper VI-E).
+
+Publishes the master's desired path and every slave's desired hover (only the shared lift
+schedule: no information flows from master to slave), lets `rosbag record` capture the run, then
+stops the recorder and computes metrics.json, CSV time series and PNG plots in ~out_dir.
+Run through launch/sim_transport.launch; `--help` prints this text.
+"""
+import math
+import os
+import sys
+
+import numpy as np
+import rospy
+import yaml
+from geometry_msgs.msg import PoseStamped
+from nav_msgs.msg import Odometry
+
+sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
+from pfc_scenario import bag as bagtools  # noqa: E402
+from pfc_scenario import outputs  # noqa: E402
+from pfc_scenario.profile import WaypointProfile  # noqa: E402
+
+
+def load_config(path):
+    with open(path) as f:
+        root = yaml.safe_load(f)
+    if not isinstance(root, dict) or "transport" not in root:
+        raise ValueError("%s: missing 'transport' mapping" % path)
+    c = root["transport"]
+    for key in ("master", "slaves", "settle_time", "lift_altitude", "lift_speed",
+                "hold_after_lift", "path"):
+        if key not in c:
+            raise ValueError("%s: transport.%s missing" % (path, key))
+    for key in ("settle_time", "lift_altitude", "lift_speed", "hold_after_lift"):
+        v = float(c[key])
+        if not math.isfinite(v) or v <= 0.0:
+            raise ValueError("%s: transport.%s must be > 0, got %r" % (path, key, c[key]))
+    if not c["path"]:
+        raise ValueError("%s: transport.path must not be empty" % path)
+    return c
+
+
+def admittance_stiffness_z(path):
+    with open(path) as f:
+        adm = yaml.safe_load(f)["admittance"]
+    return float(adm["axes"]["z"]["stiffness"])
+
+
+class Schedule:
+    """The shared timeline and each vehicle's desired profile."""
+
+    def __init__(self, cfg, starts, t0):
+        master = cfg["master"]
+        settle = float(cfg["settle_time"])
+        alt = float(cfg["lift_altitude"])
+        lift_speed = float(cfg["lift_speed"])
+        hold = float(cfg["hold_after_lift"])
+        self.t0 = t0
+        self.profiles = {}
+        for name, start in starts.items():
+            lift_to = [start[0], start[1], alt]
+            segments = [{"to": list(start), "speed": 1.0, "hold": settle},
+                        {"to": lift_to, "speed": lift_speed, "hold": hold}]
+            if name == master:
+                for seg in cfg["path"]:
+                    off = [float(v) for v in seg["offset"]]
+                    segments.append({"to": [start[0] + off[0], start[1] + off[1], alt + off[2]],
+                                     "speed": float(seg.get("speed", 0.25)),
+                                     "hold": float(seg.get("hold", 0.0))})
+            self.profiles[name] = WaypointProfile(list(start) + [0.0], segments, start_time=t0)
+        m = self.profiles[master]
+        self.lift_start = t0 + settle
+        self.lift_end = self.lift_start + (alt - starts[master][2]) / lift_speed
+        self.carry_window = (self.lift_end + 0.5 * hold, self.lift_end + hold)
+        self.path_start = self.lift_end + hold
+        self.end = max(p.end_time for p in self.profiles.values())
+        # Holding slaves end with the last lift hold: keep them at altitude until the master ends.
+        self.master_end = m.end_time
+
+
+def wait_for_start_positions(names, timeout=60.0):
+    starts = {}
+
+    def cb(msg, name):
+        if name not in starts:
+            p = msg.pose.pose.position
+            starts[name] = (p.x, p.y, p.z)
+
+    subs = [rospy.Subscriber("/ground_truth/%s/odometry" % n, Odometry, cb, n, queue_size=1)
+            for n in names]
+    deadline = rospy.Time.now() + rospy.Duration(timeout)
+    while not rospy.is_shutdown() and len(starts) < len(names):
+        if rospy.Time.now() > deadline:
+            raise RuntimeError("no ground truth for %s" % sorted(set(names) - set(starts)))
+        rospy.sleep(0.05)
+    for s in subs:
+        s.unregister()
+    return starts
+
+
+def yaw_free_pose(p, stamp):
+    msg = PoseStamped()
+    msg.header.stamp = stamp
+    msg.header.frame_id = "world"
+    msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = p[0], p[1], p[2]
+    msg.pose.orientation.w = math.cos(0.5 * p[3])
+    msg.pose.orientation.z = math.sin(0.5 * p[3])
+    return msg
+
+
+def fly(cfg, schedule):
+    pubs = {n: rospy.Publisher("/%s/desired_pose" % n, PoseStamped, queue_size=10, latch=True)
+            for n in schedule.profiles}
+    rate = rospy.Rate(float(cfg.get("publish_rate", 20.0)))
+    end = schedule.end + 1.0
+    last_log = 0.0
+    while not rospy.is_shutdown():
+        now = rospy.Time.now()
+        t = now.to_sec()
+        if t >= end:
+            break
+        for name, prof in schedule.profiles.items():
+            pubs[name].publish(yaw_free_pose(prof.sample(t), now))
+        if t - last_log >= 10.0:
+            rospy.loginfo("transport: t = %.0f of %.0f s sim time", t - schedule.t0, end - schedule.t0)
+            last_log = t
+        rate.sleep()
+
+
+def pose_xyz(msg):
+    p = msg.pose.pose.position if hasattr(msg.pose, "pose") else msg.pose.position
+    return [p.x, p.y, p.z]
+
+
+def tilt_deg(msg):
+    q = msg.pose.pose.orientation
+    # angle between body z and world z: cos = 1 - 2 (x^2 + y^2)
+    c = 1.0 - 2.0 * (q.x * q.x + q.y * q.y)
+    return [math.degrees(math.acos(max(-1.0, min(1.0, c))))]
+
+
+def analyse(cfg, schedule, bag_path, out_dir, k_z):
+    master = cfg["master"]
+    slaves = list(cfg["slaves"])
+    names = [master] + slaves
+    ex = {"/ground_truth/payload/pose": pose_xyz,
+          "/ground_truth/wire_tensions": lambda m: list(m.data)}
+    for n in names:
+        ex["/ground_truth/%s/odometry" % n] = lambda m: pose_xyz(m) + tilt_deg(m)
+        ex["/%s/desired_pose" % n] = pose_xyz
+        ex["/%s/reference" % n] = pose_xyz
+        ex["/%s/external_wrench" % n] = lambda m: [m.wrench.force.x, m.wrench.force.y,
+                                                   m.wrench.force.z, m.wrench.torque.z]
+        ex["/ground_truth/%s/external_wrench" % n] = lambda m: [
+            m.wrench.force.x, m.wrench.force.y, m.wrench.force.z, m.wrench.torque.z]
+        ex["/%s/status" % n] = lambda m: [m.state] + list(m.wrench) + list(m.offset)
+    data = bagtools.read_topics(bag_path, ex)
+    for topic, (t, _) in data.items():
+        if len(t) == 0:
+            raise RuntimeError("the bag has no messages on %s" % topic)
+
+    t_grid = np.arange(schedule.t0, schedule.end, 0.02)
+    P = bagtools.resample(*data["/ground_truth/payload/pose"], t_grid)
+    truth = {n: bagtools.resample(*data["/ground_truth/%s/odometry" % n], t_grid) for n in names}
+    desired = {n: bagtools.resample(*data["/%s/desired_pose" % n], t_grid) for n in names}
+    est = {n: bagtools.resample(*data["/%s/external_wrench" % n], t_grid) for n in names}
+    gt_w = {n: bagtools.resample(*data["/ground_truth/%s/external_wrench" % n], t_grid)
+            for n in names}
+    status = {n: bagtools.resample(*data["/%s/status" % n], t_grid) for n in names}
+    t_ten, ten = data["/ground_truth/wire_tensions"]
+    keep = (t_ten >= schedule.t0) & (t_ten <= schedule.end)
+    t_ten, ten = t_ten[keep], ten[keep]
+
+    metrics = {}
+    # The payload should follow the master's path (shifted by its initial offset from the master).
+    m_start = schedule.profiles[master].start[:2]
+    payload_offset = P[0, :2] - m_start
+    carry = (t_grid >= schedule.path_start) & (t_grid <= schedule.end)
+    expected = desired[master][:, :2] + payload_offset
+    dev = np.linalg.norm(P[:, :2] - expected, axis=1)
+    metrics["payload_path_rms_m"] = float(np.sqrt(np.nanmean(dev[carry] ** 2)))
+    metrics["payload_path_max_m"] = float(np.nanmax(dev[carry]))
+    goal = schedule.profiles[master].end[:2] + payload_offset
+    final = P[-1, :2]
+    metrics["payload_goal_error_m"] = float(np.linalg.norm(final - goal))
+    metrics["payload_min_height_carry_m"] = float(np.nanmin(P[carry, 2]))
+    metrics["max_wire_tension_N"] = float(np.max(ten)) if ten.size else 0.0
+    metrics["max_tilt_deg"] = float(max(np.nanmax(truth[n][:, 3]) for n in names))
+
+    w0, w1 = schedule.carry_window
+    win = (t_grid >= w0) & (t_grid <= w1)
+    collided = False
+    for i, s in enumerate(slaves):
+        sfx = "" if len(slaves) == 1 else "_%d" % (i + 1)
+        loss = desired[s][win, 2] - truth[s][win, 2]
+        metrics["slave_altitude_loss_m" + sfx] = float(np.nanmean(loss))
+        # FSM wrench (estimate - calibrated offset) in z predicts the loss: -F_z / k_z.
+        metrics["predicted_altitude_loss_m" + sfx] = float(np.nanmean(-status[s][win, 3]) / k_z)
+        metrics["altitude_loss_prediction_error_m" + sfx] = abs(
+            metrics["slave_altitude_loss_m" + sfx] - metrics["predicted_altitude_loss_m" + sfx])
+        metrics["slave_force_rms_error_N" + sfx] = float(np.sqrt(np.nanmean(
+            np.sum((est[s][win, :3] - gt_w[s][win, :3]) ** 2, axis=1))))
+        engaged = status[s][:, 0]
+        metrics["slave_engaged_fraction" + sfx] = float(np.nanmean(np.round(engaged[carry]) == 2))
+        collided = collided or bool(np.any(np.round(engaged) == 3))
+    a = cfg.get("analysis", {})
+    completed = (metrics["payload_goal_error_m"] <= float(a.get("goal_tolerance", 0.35)) and
+                 metrics["payload_min_height_carry_m"] >= float(a.get("min_payload_height", 0.3)) and
+                 metrics["max_tilt_deg"] <= float(a.get("max_tilt_deg", 35.0)) and not collided)
+    metrics["completed"] = 1.0 if completed else 0.0
+    metrics["slave_collision_mode"] = 1.0 if collided else 0.0
+    metrics["duration_s"] = float(schedule.end - schedule.t0)
+
+    # Time series.
+    cols = {"t": t_grid - schedule.t0,
+            "payload_x": P[:, 0], "payload_y": P[:, 1], "payload_z": P[:, 2]}
+    for n in names:
+        for j, ax in enumerate("xyz"):
+            cols["%s_%s" % (n, ax)] = truth[n][:, j]
+            cols["%s_desired_%s" % (n, ax)] = desired[n][:, j]
+        for j, ax in enumerate(["fx", "fy", "fz", "tz"]):
+            cols["%s_est_%s" % (n, ax)] = est[n][:, j]
+            cols["%s_true_%s" % (n, ax)] = gt_w[n][:, j]
+    outputs.write_csv(os.path.join(out_dir, "transport.csv"), cols)
+    plot(cols, names, master, slaves, t_ten - schedule.t0, ten, schedule, out_dir)
+    return metrics
+
+
+def plot(c, names, master, slaves, t_ten, ten, schedule, out_dir):
+    plt = outputs.figure()
+    fig, ax = plt.subplots(figsize=(7, 6))
+    ax.plot(c["payload_x"], c["payload_y"], "k-", lw=2, label="payload (truth)")
+    for n in names:
+        ax.plot(c["%s_x" % n], c["%s_y" % n], label="%s (truth)" % n)
+        ax.plot(c["%s_desired_x" % n], c["%s_desired_y" % n], "--", lw=1,
+                label="%s desired" % n)
+    for s in slaves:
+        idx = np.arange(0, len(c["t"]), 100)
+        ax.quiver(c["%s_x" % s][idx], c["%s_y" % s][idx], c["%s_est_fx" % s][idx],
+                  c["%s_est_fy" % s][idx], angles="xy", scale_units="xy", scale=4.0,
+                  color="k", width=0.003, label="%s estimated force (4 N/m)" % s)
+    ax.set_xlabel("x [m]")
+    ax.set_ylabel("y [m]")
+    ax.set_aspect("equal")
+    ax.grid(True)
+    ax.legend(fontsize=7)
+    ax.set_title("Transport: paths on the xy plane (cf. paper Fig. 9)")
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "transport_xy.png"), dpi=110)
+    plt.close(fig)
+
+    fig, axs = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
+    t = c["t"]
+    s = slaves[0]
+    for j, ax_name in enumerate("xyz"):
+        axs[j].plot(t, c["%s_%s" % (s, ax_name)], label="%s %s (truth)" % (s, ax_name))
+        axs[j].plot(t, c["%s_desired_%s" % (s, ax_name)], "--", label="desired")
+        axs[j].set_ylabel("%s [m]" % ax_name)
+        axf = axs[j].twinx()
+        axf.plot(t, c["%s_est_f%s" % (s, ax_name)], "r-", lw=0.8, label="F est")
+        axf.plot(t, c["%s_true_f%s" % (s, ax_name)], "k:", lw=0.8, label="F true")
+        axf.set_ylabel("F_%s [N]" % ax_name)
+        axs[j].legend(loc="upper left", fontsize=7)
+        axf.legend(loc="upper right", fontsize=7)
+    axs[3].plot(t_ten, ten)
+    axs[3].set_ylabel("wire tension [N]")
+    axs[3].set_xlabel("t [s]")
+    for a in axs:
+        a.axvline(schedule.lift_start - schedule.t0, color="g", lw=0.5)
+        a.axvline(schedule.path_start - schedule.t0, color="g", lw=0.5)
+    fig.suptitle("Slave %s: position, estimated vs. true force (cf. paper Fig. 10)" % s)
+    fig.tight_layout()
+    fig.savefig(os.path.join(out_dir, "transport_slave.png"), dpi=110)
+    plt.close(fig)
+
+
+def main():
+    if "--help" in sys.argv or "-h" in sys.argv:
+        print(__doc__)
+        print("Private params: ~config (scenario YAML), ~slave_admittance_config, ~out_dir,\n"
+              "~recorder (rosbag record node name), ~bag (its output file).")
+        return 0
+    rospy.init_node("transport_driver")
+    cfg = load_config(rospy.get_param("~config"))
+    out_dir = rospy.get_param("~out_dir")
+    bag_path = rospy.get_param("~bag")
+    recorder = rospy.get_param("~recorder")
+    k_z = admittance_stiffness_z(rospy.get_param("~slave_admittance_config"))
+    if not k_z > 0.0:
+        raise ValueError("the slave's k_z must be > 0 for the altitude-loss prediction")
+    os.makedirs(out_dir, exist_ok=True)
+    stale = os.path.join(out_dir, "metrics.json")
+    if os.path.exists(stale):
+        os.remove(stale)
+    bagtools.wait_for_sim_time()
+    names = [cfg["master"]] + list(cfg["slaves"])
+    starts = wait_for_start_positions(names)
+    schedule = Schedule(cfg, starts, rospy.Time.now().to_sec())
+    rospy.loginfo("transport: master %s, slaves %s, %.0f s of sim time", cfg["master"],
+                  cfg["slaves"], schedule.end - schedule.t0)
+    fly(cfg, schedule)
+    bagtools.stop_recorder(recorder, bag_path)
+    metrics = analyse(cfg, schedule, bag_path, out_dir, k_z)
+    outputs.write_metrics(out_dir, metrics)
+    for k in sorted(metrics):
+        rospy.loginfo("transport metric %-28s %.4g", k, metrics[k])
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
