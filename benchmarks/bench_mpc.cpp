@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <ctime>
 #include <vector>
 
 #include "../test/mpc/mpc_test_plant.h"
@@ -17,6 +18,14 @@ using pfc::control::MpcReferencePoint;
 using pfc::control::MpcSolverType;
 
 namespace {
+
+// Thread CPU time [us]: unlike wall time it does not count the time the scheduler gives other
+// processes (the machine is shared), so its percentiles are the solver's own.
+double threadCpuMicros() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return ts.tv_sec * 1e6 + ts.tv_nsec * 1e-3;
+}
 
 struct Sample {
   pfc::model::RigidBodyState state;
@@ -52,8 +61,9 @@ void BM_MpcSolve(benchmark::State& state, MpcSolverType solver, bool warm) {
   p.solver = solver;
   p.warm_start = warm;
   LinearMpc mpc(p);
-  std::vector<double> times;
+  std::vector<double> times, cpu_times;
   times.reserve(1 << 20);
+  cpu_times.reserve(1 << 20);
   std::size_t i = 0;
   long iterations = 0, failures = 0;
   for (auto _ : state) {
@@ -63,9 +73,11 @@ void BM_MpcSolve(benchmark::State& state, MpcSolverType solver, bool warm) {
       r.position = s.target;
       mpc.setReference(r);
     }
+    const double cpu_start = threadCpuMicros();
     const auto start = std::chrono::steady_clock::now();
     const auto cmd = mpc.computeCommand(s.state, 0.01 * i);
     const auto stop = std::chrono::steady_clock::now();
+    cpu_times.push_back(threadCpuMicros() - cpu_start);
     benchmark::DoNotOptimize(cmd);
     times.push_back(std::chrono::duration<double, std::micro>(stop - start).count());
     iterations += mpc.lastSolve().iterations;
@@ -74,9 +86,14 @@ void BM_MpcSolve(benchmark::State& state, MpcSolverType solver, bool warm) {
     if (i == 0) mpc.reset();
   }
   std::sort(times.begin(), times.end());
-  const auto at = [&](double q) { return times[static_cast<std::size_t>(q * (times.size() - 1))]; };
-  state.counters["p50_us"] = at(0.5);
-  state.counters["p99_us"] = at(0.99);
+  std::sort(cpu_times.begin(), cpu_times.end());
+  const auto at = [](const std::vector<double>& v, double q) {
+    return v[static_cast<std::size_t>(q * (v.size() - 1))];
+  };
+  state.counters["p50_us"] = at(times, 0.5);
+  state.counters["p99_us"] = at(times, 0.99);
+  state.counters["p50_cpu_us"] = at(cpu_times, 0.5);
+  state.counters["p99_cpu_us"] = at(cpu_times, 0.99);
   state.counters["max_us"] = times.back();
   state.counters["mean_solver_iterations"] = double(iterations) / times.size();
   state.counters["failures"] = double(failures);
