@@ -95,7 +95,7 @@ pfc_add_benchmark(bench_model SOURCES benchmarks/bench_model.cpp LIBRARIES pfc_m
 # --- components, one file each (estimation, world, controllers) ------------------------------
 # PFC_COMPONENTS selects which to build (all by default); each is cmake/<name>.cmake.
 #catkin_lint: ignore_once global_var_collision
-set(PFC_COMPONENTS "estimation;sim;bridge;mpc;admittance;scenarios" CACHE STRING "components to build")
+set(PFC_COMPONENTS "estimation;sim;bridge;mpc;admittance;scenarios;scenarios_paper" CACHE STRING "components to build")
 foreach(component ${PFC_COMPONENTS})
   include(${PROJECT_SOURCE_DIR}/cmake/${component}.cmake OPTIONAL)
 endforeach()
