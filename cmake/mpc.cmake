@@ -66,3 +66,6 @@ if(CATKIN_ENABLE_TESTING AND TARGET pfc_world_nodelet AND TARGET pfc_hardware_br
   add_rostest(test/sim_hover_mocap.test DEPENDENCIES pfc_world_nodelet pfc_linear_mpc_nodelet)
   add_rostest(test/sim_hover_vi.test DEPENDENCIES pfc_world_nodelet pfc_linear_mpc_nodelet)
 endif()
+
+catkin_install_python(PROGRAMS scripts/sim_hover_driver.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
