@@ -40,3 +40,10 @@ if(CATKIN_ENABLE_TESTING)
   add_dependencies(test_admittance_nodelet pfc_admittance_nodelet)
   add_dependencies(test_admittance_bad_config pfc_admittance_nodelet)
 endif()
+
+# --- closed loop: drone on a leash (needs the world, the bridge, the estimator and the MPC) -----
+if(CATKIN_ENABLE_TESTING AND TARGET pfc_world_nodelet AND TARGET pfc_hardware_bridge_nodelet
+   AND TARGET pfc_force_estimator_nodelet AND TARGET pfc_linear_mpc_nodelet)
+  add_rostest(test/sim_leash.test DEPENDENCIES pfc_admittance_nodelet pfc_world_nodelet
+              pfc_hardware_bridge_nodelet pfc_force_estimator_nodelet pfc_linear_mpc_nodelet)
+endif()
