@@ -123,7 +123,9 @@ def main():
         pbag.wait_for_sim_time()
         # The world runs at many times real time from its first step: measure from the first
         # pull cycle that starts after the recorder really receives the world's topics.
-        for topic in (truth_topic, "/%s/external_wrench" % mav):
+        # every topic the recorder records (each connects on its own)
+        for topic in (truth_topic, "/%s/external_wrench" % mav, "/ground_truth/%s/odometry" % mav,
+                      "/%s/odometry" % mav, "/ground_truth/wire_tensions"):
             stack.wait_until_connected(recorder, topic)
         now = rospy.Time.now().to_sec()
         if hand.period > 0.0:

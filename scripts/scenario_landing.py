@@ -102,7 +102,9 @@ def main():
                               rospy.get_param("~world_nodelet", "mujoco_world"))
     try:
         pbag.wait_for_sim_time()
-        for topic in (truth_topic, "/%s/status" % mav):
+        # every topic the recorder records (each connects on its own)
+        for topic in (truth_topic, "/%s/status" % mav, "/ground_truth/%s/odometry" % mav,
+                      "/%s/external_wrench" % mav, "/%s/reference" % mav):
             stack.wait_until_connected(recorder, topic)
         stack.wait_for(lambda: status["msg"] is not None and status["msg"].state == ENGAGED,
                        engage_timeout, world, "the admittance FSM engaging by itself")
@@ -158,6 +160,8 @@ def analyse(bag_path, mav, t_go, contact_threshold, f_bar, out_dir):
     ref_t = pbag.resample(t_r, r, t)
     state = pbag.step_lookup(t_s, s[:, 0], t)
     m = {"descent_start_s": t_go}
+    m["max_truth_gap_s"] = max(pbag.max_gap(t, t_go, t[-1]), pbag.max_gap(t_f, t_go, t[-1]),
+                               pbag.max_gap(t_s, t_go, t[-1]))
     touchdown = pbag.first_crossing(t, f_true_t[:, 2], contact_threshold, start=t_go)
     idle = np.nonzero((s[:, 0] == IDLE) & (t_s > t_go))[0]
     if touchdown is not None:

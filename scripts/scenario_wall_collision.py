@@ -101,7 +101,9 @@ def main():
                               rospy.get_param("~world_nodelet", "mujoco_world"))
     try:
         pbag.wait_for_sim_time()
-        for topic in (truth_topic, "/%s/status" % mav):
+        # every topic the recorder records (each connects on its own)
+        for topic in (truth_topic, "/%s/status" % mav, "/ground_truth/%s/odometry" % mav,
+                      "/%s/external_wrench" % mav, "/%s/reference" % mav):
             stack.wait_until_connected(recorder, topic)
         # The FSM checks for collisions only once calibrated (paper V-C): wait for ENGAGED.
         deadline = rospy.Time.now().to_sec() + engage_timeout
@@ -179,6 +181,8 @@ def analyse(bag_path, mav, t_go, end_time, contact_threshold, contact_gap, settl
     impacts = episodes(t, contact, contact_gap)
     m = {"impacts": float(len(impacts)), "second_impact": float(len(impacts) > 1),
          "approach_start_s": t_go}
+    m["max_truth_gap_s"] = max(pbag.max_gap(t, t_go, t[-1]), pbag.max_gap(t_f, t_go, t[-1]),
+                               pbag.max_gap(t_s, t_go, t[-1]))
     state = pbag.step_lookup(t_s, s[:, 0], t)
     collided = np.nonzero(s[:, 0] == COLLISION)[0]
     f_est_t = pbag.resample(t_e, f_est, t)
@@ -194,6 +198,9 @@ def analyse(bag_path, mav, t_go, end_time, contact_threshold, contact_gap, settl
             "impact_speed_mps": float(-v[max(i0 - 1, 0), 1]),
             "impact_y_m": float(p[i0, 1]),
             "contact_duration_s": impacts[0][1] - impacts[0][0],
+            # The margin against a false detection: the largest estimate in free flight.
+            "max_estimated_force_before_contact_N": float(np.max(np.linalg.norm(
+                f_est_t[(t >= t_go) & (t < onset)], axis=1))),
         })
     if len(collided):
         detected = float(t_s[collided[0]])

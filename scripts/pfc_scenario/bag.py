@@ -97,3 +97,12 @@ def centred_moving_average(t, values, window):
     for j in range(values.shape[1]):
         out[:, j] = np.convolve(values[:, j], kernel, mode="same") / counts
     return out
+
+
+def max_gap(t, t0, t1):
+    """Largest spacing of the samples t within [t0, t1], the window's ends included (a recorder
+    that dropped or connected late shows here)."""
+    t = np.asarray(t, dtype=float)
+    inside = t[(t >= t0) & (t <= t1)]
+    edges = np.concatenate(([t0], inside, [t1]))
+    return float(np.max(np.diff(edges)))

@@ -75,8 +75,14 @@ class PaperScenario(unittest.TestCase):
         for axis in "xyz":
             self.assertLessEqual(m["rms_f%s" % axis], limit, "rms_f" + axis)
 
+    def check_recording(self):
+        # Truth and FSM status recorded without holes (a recorder that lagged or came late).
+        self.need("max_truth_gap_s")
+        self.assertLessEqual(self.m["max_truth_gap_s"], 0.05)
+
     def check_wall_collision(self):
         m = self.m
+        self.check_recording()
         self.need("detection_latency_s", "peak_force_N", "impact_speed_mps", "safe_retreat_m",
                   "settle_error_m", "second_impact", "collision_held",
                   "estimated_force_at_detection_N")
@@ -100,6 +106,7 @@ class PaperScenario(unittest.TestCase):
 
     def check_landing(self):
         m = self.m
+        self.check_recording()
         self.need("disengage_delay_s", "disengage_after_fbar_s", "fbar_after_touchdown_s",
                   "reference_drift_m", "stayed_idle", "max_climb_after_disengage_m",
                   "offset_after_disengage_m")
@@ -108,7 +115,7 @@ class PaperScenario(unittest.TestCase):
         period = 1.0 / float(adm["control_rate"])
         # The FSM: F_z above F_bar for T_landing disengages, exact to a control step and never
         # earlier (paper V-D).
-        self.assertGreaterEqual(m["disengage_after_fbar_s"], t_landing - period)
+        self.assertGreaterEqual(m["disengage_after_fbar_s"], t_landing - period - 1e-6)
         self.assertLessEqual(m["disengage_after_fbar_s"], t_landing + 0.1)
         # From the true touchdown: the ground reaction has to reach F_bar first, then T_landing.
         self.assertGreaterEqual(m["fbar_after_touchdown_s"], 0.0)
