@@ -9,15 +9,17 @@
 <launch>
   <arg name="out_dir" default="$(find passive_force_control)/out/landing"/>
   <arg name="seed" default="1"/>
-  <arg name="estimator" default="vi" doc="state estimate stand-in: vi or mocap"/>
+  <arg name="estimator" default="mocap" doc="state estimate stand-in: mocap or vi (vi: the estimate reaches F_bar ~0.1 s later, docs/scenarios.md)"/>
   <arg name="rviz" default="false"/>
   <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 4.0)" doc="lockstep pacing (results do not depend on it); above ~5 the bag recorder drops messages"/>
   <arg name="world_config" default="$(find passive_force_control)/config/scenes/landing_pad.yaml"/>
   <arg name="admittance_config" default="$(find passive_force_control)/config/scenarios/admittance_landing.yaml" doc="F_bar and T_landing (landing.force_threshold, landing.duration)"/>
   <arg name="estimator_config" default="$(eval find('passive_force_control') + ('/config/scenarios/force_estimator_mocap.yaml' if arg('estimator') == 'mocap' else '/config/force_estimator.yaml'))" doc="ForceEstimator YAML: its measurement noise is the stand-in's"/>
   <arg name="disturbance_source" default="external_wrench" doc="LinearMpc offset-free source: external_wrench (the estimator's: the ground reaction is compensated, so the vehicle settles onto the floor) | observer | none"/>
+  <arg name="mpc_config" default="$(find passive_force_control)/config/scenarios/linear_mpc_landing.yaml" doc="LinearMpc YAML (flight volume below the floor for the landing reference)"/>
   <arg name="scenario_config" default="$(find passive_force_control)/config/scenarios/landing.yaml"/>
   <arg name="descent_speed" default="0.3" doc="m/s"/>
+  <arg name="landing_target_z" default="-0.3" doc="m, end of the descent (below the floor)"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7695?ttl=0" doc="own port: runs in parallel with other scenarios"/>
   <arg name="shutdown_at_end" default="true" doc="false: the driver's end does not end the launch (rostest)"/>
   <arg name="mav_name" default="firefly1"/>
@@ -66,6 +68,7 @@
       <arg name="manager" value="$(arg mav_name)_manager"/>
       <arg name="mav_name" value="$(arg mav_name)"/>
       <arg name="disturbance_source" value="$(arg disturbance_source)"/>
+      <arg name="mpc_config" value="$(arg mpc_config)"/>
     </include>
   </group>
 
@@ -79,6 +82,7 @@
         output="screen" required="$(arg shutdown_at_end)">
     <rosparam command="load" file="$(arg scenario_config)"/>
     <param name="descent_speed" value="$(arg descent_speed)"/>
+    <param name="landing_target_z" value="$(arg landing_target_z)"/>
     <param name="admittance_config" value="$(arg admittance_config)"/>
     <param name="out_dir" value="$(arg out_dir)"/>
     <param name="mav_name" value="$(arg mav_name)"/>

@@ -62,7 +62,7 @@ def main():
         "start_position", [0.0, 0.0, 1.0],
         lambda v: isinstance(v, list) and len(v) == 3 and all(finite(x) for x in v),
         "3 finite numbers")]
-    target_z = float(param("landing_target_z", 0.0, lambda v: finite(v) and v < start[2],
+    target_z = float(param("landing_target_z", -0.3, lambda v: finite(v) and v < start[2],
                            "finite, below the start"))
     speed = float(param("descent_speed", 0.3, positive, "must be > 0"))
     ramp = float(param("descent_ramp_time", 0.5, positive, "must be > 0"))

@@ -12,10 +12,12 @@ admittance:
           threshold_on: 1.0, threshold_off: 0.6, max_deviation: 5.0, max_speed: 1.0}
     y:   {enabled: true, virtual_mass: 1.5, damping: 4.0, stiffness: 0.0,
           threshold_on: 1.0, threshold_off: 0.6, max_deviation: 5.0, max_speed: 1.0}
-    # stiff in z: the ground reaction settles at F = k_z * (rest height - desired z), and only
-    # above F_bar (5 N) can the landing be detected. The transport slave's k_z = 10 N/m would
-    # need a desired pose F_bar / k_z = 0.5 m below the resting height, which the MPC's flight
-    # volume (z >= 0) refuses. 200 N/m: 9 N at the 4.5 cm of this descent; critically damped.
+    # stiff in z: on the floor the reference gives way by F / k_z, so the ground reaction can
+    # grow only to about k_z * (resting height - desired z), and the landing is detected only
+    # above F_bar (5 N). The transport slave's k_z = 10 N/m would need the desired pose 0.5 m
+    # below the resting height (its max_deviation). 200 N/m: F_bar at 2.5 cm; the descent to
+    # 0.35 m below the resting height then lets the MPC press the vehicle down. Critically
+    # damped: 2 sqrt(k m) = 34.64.
     z:   {enabled: true, virtual_mass: 1.5, damping: 34.64, stiffness: 200.0,
           threshold_on: 1.0, threshold_off: 0.6, max_deviation: 0.5, max_speed: 0.5}
     yaw: {enabled: true, virtual_mass: 0.1, damping: 0.4, stiffness: 0.0,

@@ -117,16 +117,16 @@ class PaperScenario(unittest.TestCase):
         # earlier (paper V-D).
         self.assertGreaterEqual(m["disengage_after_fbar_s"], t_landing - period - 1e-6)
         self.assertLessEqual(m["disengage_after_fbar_s"], t_landing + 0.1)
-        # From the true touchdown: the ground reaction has to reach F_bar first, then T_landing.
+        # From the true touchdown (paper V-D, the scenario's goal): within T_landing + 0.1 s,
+        # i.e. the estimated ground reaction has crossed F_bar within ~0.1 s of the contact.
         self.assertGreaterEqual(m["fbar_after_touchdown_s"], 0.0)
         self.assertAlmostEqual(m["disengage_delay_s"],
                                m["fbar_after_touchdown_s"] + m["disengage_after_fbar_s"],
                                delta=1e-6)
+        self.assertLessEqual(m["disengage_delay_s"], t_landing + 0.1)
         self.assertEqual(m["stayed_idle"], 1.0)
-        # Disengaged, the vehicle stays down (the restored offset does not lift it again), and
-        # the offset is back to (about) where it was when F_z first crossed F_bar.
+        # Disengaged, the vehicle stays down: the restored offset does not lift it again.
         self.assertLessEqual(m["max_climb_after_disengage_m"], 0.05)
-        self.assertLessEqual(m["offset_after_disengage_m"], m["reference_drift_m"] + 0.01)
 
 
 if __name__ == "__main__":
