@@ -2,12 +2,12 @@
 # the core library (no ROS), the nodelet, unit tests, rostests and the benchmark.
 
 add_library(pfc_admittance
-  src/control/admittance_parameters.cpp
   src/control/admittance_axis.cpp
-  src/control/admittance_fsm.cpp
   src/control/admittance_controller.cpp
-  src/control/admittance_desired_trajectory.cpp)
-target_include_directories(pfc_admittance PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+  src/control/admittance_desired_trajectory.cpp
+  src/control/admittance_fsm.cpp
+  src/control/admittance_parameters.cpp)
+target_include_directories(pfc_admittance PUBLIC include)
 target_link_libraries(pfc_admittance PUBLIC pfc_model)
 
 pfc_add_gtest(test_admittance
@@ -22,6 +22,8 @@ pfc_add_benchmark(bench_admittance SOURCES benchmarks/bench_admittance.cpp
 install(TARGETS pfc_admittance
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
+catkin_install_python(PROGRAMS scripts/sim_leash.py
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # --- nodelet ------------------------------------------------------------------------------------
 add_library(pfc_admittance_nodelet src/nodelets/admittance_controller_nodelet.cpp)
