@@ -92,7 +92,7 @@ class AdmittanceNodeletTest : public ::testing::Test {
     p.pose.orientation.w = q.w() * qx_scale;
     p.pose.orientation.z = q.z() * qx_scale;
     pose_pub_.publish(p);
-    ros::WallDuration(0.05).sleep();  // a different connection: let it land before the wrench
+    ros::WallDuration(0.3).sleep();  // another connection: let it land before the wrench
     ros::spinOnce();
   }
 
@@ -234,7 +234,7 @@ TEST_F(AdmittanceNodeletTest, ReferenceMovesAsTheCoreSaysAndBadInputIsCounted) {
     traj.points.push_back(p);
   }
   trajectory_pub_.publish(traj);
-  ros::WallDuration(0.05).sleep();
+  ros::WallDuration(0.3).sleep();
   // The same trajectory for the core, built from the same (nanosecond-rounded) stamps.
   control::AdmittanceDesiredTrajectory expected;
   {
@@ -259,7 +259,7 @@ TEST_F(AdmittanceNodeletTest, ReferenceMovesAsTheCoreSaysAndBadInputIsCounted) {
   // A trajectory with a NaN point is refused and counted; the previous one stays in use.
   traj.points[1].transforms[0].translation.y = kNaN;
   trajectory_pub_.publish(traj);
-  ros::WallDuration(0.05).sleep();
+  ros::WallDuration(0.3).sleep();
   for (int i = 0; i < 3; ++i) {
     sampleNext();
     stepBoth(pull);
@@ -276,7 +276,7 @@ TEST_F(AdmittanceNodeletTest, ReferenceMovesAsTheCoreSaysAndBadInputIsCounted) {
   odom.pose.pose.position.z = 1.6;
   odom.pose.pose.orientation.w = 1.0;
   odometry_pub_.publish(odom);
-  ros::WallDuration(0.05).sleep();
+  ros::WallDuration(0.3).sleep();
   control::AdmittanceVehicleState vehicle;
   vehicle.valid = true;
   vehicle.position = Eigen::Vector3d(1.0, -1.9, 1.6);
