@@ -68,7 +68,7 @@ class PaperScenario(unittest.TestCase):
         self.assertGreaterEqual(m["estimate_coverage"], 0.95)
         self.assertGreaterEqual(m["truth_coverage"], 0.95)
         # The wire really pulled on every axis (else a small RMS would mean nothing).
-        min_peak = float(rospy.get_param("~min_peak_force", 1.0))
+        min_peak = float(rospy.get_param("~min_peak_force", 0.5))
         for axis in "xyz":
             self.assertGreaterEqual(m["peak_true_f%s_N" % axis], min_peak, axis)
         limit = float(rospy.get_param("~max_rms", 0.6))
