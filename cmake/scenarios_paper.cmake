@@ -14,7 +14,6 @@ endif()
 if(CATKIN_ENABLE_TESTING AND TARGET pfc_world_nodelet AND TARGET pfc_hardware_bridge_nodelet
    AND TARGET pfc_force_estimator_nodelet AND TARGET pfc_linear_mpc_nodelet
    AND TARGET pfc_admittance_nodelet)
-  find_package(rostest REQUIRED)
   foreach(scenario force_accuracy wall_collision landing)
     add_rostest(test/sim_${scenario}.test
       DEPENDENCIES pfc_world_nodelet pfc_hardware_bridge_nodelet pfc_force_estimator_nodelet
