@@ -23,7 +23,7 @@
   <arg name="mav_name" default="firefly1"/>
   <!-- The MPC's offset-free observer (time constant 0.5 s) takes the leash tension for a
        disturbance and rejects it: the vehicle then fights the very pull the admittance complies
-       with (measured: twice the peak tension, the drag ends 0.25 m off). A compliant vehicle
+       with (measured, VI seed 1: 62 N peak tension instead of 7 N, the drag ends 0.48 m off). A compliant vehicle
        wants a plain position loop; the admittance's calibration removes constant offsets. -->
   <arg name="mpc_disturbance_source" default="none" doc="none, observer or external_wrench; empty: config/linear_mpc.yaml"/>
   <param if="$(eval mpc_disturbance_source != '')" name="$(arg mav_name)/linear_mpc/disturbance_source" value="$(arg mpc_disturbance_source)"/>
