@@ -19,15 +19,15 @@ set_target_properties(pfc_qpoases PROPERTIES
   INTERFACE_INCLUDE_DIRECTORIES ${qpOASES_INCLUDE_DIR})
 
 add_library(pfc_linear_mpc
-  src/control/linear_mpc_parameters.cpp
-  src/control/linear_mpc_model.cpp
-  src/control/linear_mpc_reference.cpp
-  src/control/linear_mpc_disturbance_observer.cpp
-  src/control/linear_mpc_qpoases_solver.cpp
-  src/control/linear_mpc_proxqp_solver.cpp
   src/control/linear_mpc.cpp
-  src/control/linear_mpc_failsafe.cpp)
-target_include_directories(pfc_linear_mpc PUBLIC include ${EIGEN3_INCLUDE_DIRS})
+  src/control/linear_mpc_disturbance_observer.cpp
+  src/control/linear_mpc_failsafe.cpp
+  src/control/linear_mpc_model.cpp
+  src/control/linear_mpc_parameters.cpp
+  src/control/linear_mpc_proxqp_solver.cpp
+  src/control/linear_mpc_qpoases_solver.cpp
+  src/control/linear_mpc_reference.cpp)
+target_include_directories(pfc_linear_mpc PUBLIC include)
 # ProxQP is header-only; its include dir is private to keep its headers out of ours.
 target_include_directories(pfc_linear_mpc SYSTEM PRIVATE ${PROXSUITE_INCLUDE_DIR})
 target_link_libraries(pfc_linear_mpc PUBLIC pfc_model PRIVATE pfc_qpoases)
@@ -37,6 +37,9 @@ set_target_properties(pfc_linear_mpc PROPERTIES BUILD_RPATH ${qpOASES_LIBRARY_DI
 
 pfc_add_gtest(test_linear_mpc
   SOURCES test/mpc/test_linear_mpc.cpp test/mpc/test_linear_mpc_parameters.cpp
+  LIBRARIES pfc_linear_mpc)
+pfc_add_gtest(test_linear_mpc_allocation
+  SOURCES test/mpc/test_linear_mpc_allocation.cpp
   LIBRARIES pfc_linear_mpc)
 
 pfc_add_benchmark(bench_mpc SOURCES benchmarks/bench_mpc.cpp LIBRARIES pfc_linear_mpc)

@@ -114,6 +114,7 @@ void LinearMpc::buildCondensedProblem() {
   input_ref_ = Eigen::VectorXd::Zero(nu);
   gradient_ = Eigen::VectorXd::Zero(nu);
   inputs_ = Eigen::VectorXd::Zero(nu);
+  hessian_times_inputs_ = Eigen::VectorXd::Zero(nu);
   for (int j = 0; j < n_; ++j) inputs_[kNu * j + kThrust] = params_.hoverThrust();
   predicted_world_.assign(n_ + 1, Eigen::Vector3d::Zero());
 }
@@ -275,7 +276,8 @@ AttitudeThrustCommand LinearMpc::computeCommand(const model::RigidBodyState& sta
   if (info_.solved) {
     info_.fallback = false;
     u = inputs_.segment<kNu>(0);
-    info_.cost = 0.5 * inputs_.dot(hessian_ * inputs_) + gradient_.dot(inputs_);
+    hessian_times_inputs_.noalias() = hessian_ * inputs_;
+    info_.cost = 0.5 * inputs_.dot(hessian_times_inputs_) + gradient_.dot(inputs_);
   } else {
     info_.fallback = true;
     ++fallback_count_;

@@ -107,12 +107,13 @@ class LinearMpc {
   Eigen::VectorXd lower_, upper_;   // 3N
 
   // Per-solve buffers (allocated once).
-  Eigen::VectorXd free_response_;  // 8N
-  Eigen::VectorXd state_ref_;      // 8N
-  Eigen::VectorXd input_ref_;      // 3N
-  Eigen::VectorXd gradient_;       // 3N
-  Eigen::VectorXd inputs_;         // 3N
-  Eigen::VectorXd predicted_;      // 8N
+  Eigen::VectorXd free_response_;         // 8N
+  Eigen::VectorXd state_ref_;             // 8N
+  Eigen::VectorXd input_ref_;             // 3N
+  Eigen::VectorXd gradient_;              // 3N
+  Eigen::VectorXd inputs_;                // 3N
+  Eigen::VectorXd hessian_times_inputs_;  // 3N
+  Eigen::VectorXd predicted_;             // 8N
   std::vector<Eigen::Vector3d> predicted_world_;
 
   MpcReferenceTrajectory reference_;
