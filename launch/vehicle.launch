@@ -10,6 +10,9 @@
   <arg name="with_admittance" default="true"/>
   <arg name="with_mpc" default="true"/>
   <arg name="admittance_config" default="$(find passive_force_control)/config/admittance_$(arg role).yaml"/>
+  <arg name="estimator_config" default="$(find passive_force_control)/config/force_estimator.yaml"/>
+  <arg name="mpc_config" default="$(find passive_force_control)/config/linear_mpc.yaml"/>
+  <arg name="mpc_disturbance_source" default="" doc="none | observer | external_wrench; empty: the mpc_config's"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
   <arg name="manager" default="$(arg mav_name)_manager"/>
   <!-- Driver-side topics (relative to the vehicle namespace); onboard.launch remaps them. -->
@@ -34,6 +37,7 @@
       <arg name="manager" value="$(arg manager)"/>
       <arg name="mav_name" value="$(arg mav_name)"/>
       <arg name="vehicle_config" value="$(arg vehicle_config)"/>
+      <arg name="estimator_config" value="$(arg estimator_config)"/>
     </include>
     <include if="$(arg with_admittance)" file="$(find passive_force_control)/launch/include/admittance.launch.xml">
       <arg name="manager" value="$(arg manager)"/>
@@ -44,6 +48,8 @@
       <arg name="manager" value="$(arg manager)"/>
       <arg name="mav_name" value="$(arg mav_name)"/>
       <arg name="vehicle_config" value="$(arg vehicle_config)"/>
+      <arg name="mpc_config" value="$(arg mpc_config)"/>
+      <arg name="disturbance_source" value="$(arg mpc_disturbance_source)"/>
     </include>
   </group>
 </launch>
