@@ -175,6 +175,8 @@ class Driver:
         rospy.loginfo("sim_hover: waiting for the world (/clock) and %s", self.mav)
         while not rospy.is_shutdown() and (self.truth is None or self.command is None):
             time.sleep(0.001)
+        if rospy.is_shutdown():
+            return
         # The scene's pull repeats with its period: the scenario starts at the next cycle, so
         # it does not matter how long this node took to come up.
         t0 = rospy.Time.now().to_sec()

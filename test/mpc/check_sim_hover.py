@@ -26,9 +26,17 @@ class SimHoverMetrics(unittest.TestCase):
         out_dir = rospy.get_param("~out_dir")
         timeout = rospy.get_param("~timeout", 600.0)
         path = os.path.join(out_dir, "metrics.json")
+        stall = rospy.get_param("~stall_timeout", 90.0)
         deadline = time.time() + timeout
+        last_clock, last_change = None, time.time()
         while not os.path.exists(path) and time.time() < deadline and not rospy.is_shutdown():
             time.sleep(0.5)
+            # A world that stopped (or never started) ends the wait early.
+            clock = rospy.Time.now()
+            if clock != last_clock:
+                last_clock, last_change = clock, time.time()
+            self.assertLess(time.time() - last_change, stall,
+                            "sim time stood still for %.0f s (world stopped?)" % stall)
         self.assertTrue(os.path.exists(path), "sim_hover wrote no %s within %.0f s" % (path, timeout))
         with open(path) as f:
             self.m = json.load(f)
