@@ -28,12 +28,12 @@
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
   </include>
 
-  <param name="/$(arg mav_name)/linear_mpc/disturbance_source" value="$(arg disturbance)"/>
   <include file="$(find passive_force_control)/launch/vehicle.launch">
     <arg name="mav_name" value="$(arg mav_name)"/>
     <arg name="role" value="master"/>
     <arg name="with_admittance" value="false"/>
     <arg name="with_estimator" value="$(arg with_estimator)"/>
+    <arg name="mpc_disturbance_source" value="$(arg disturbance)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
   </include>
 
