@@ -119,6 +119,7 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
 
   void onState(const pfc_lcm::vehicle_state_t& s) override {
     last_state_ros_ = ros::Time::now();
+    last_state_sent_ = s.sent_time;
     last_state_wall_ = ros::WallTime::now();
     if (stale_) {
       stale_ = false;
@@ -151,8 +152,9 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
     ++odometry_published_;
   }
 
-  void onStateResent(const pfc_lcm::vehicle_state_t& /*s*/) override {
+  void onStateResent(const pfc_lcm::vehicle_state_t& s) override {
     last_state_ros_ = ros::Time::now();
+    last_state_sent_ = s.sent_time;
     last_state_wall_ = ros::WallTime::now();
   }
 
@@ -202,12 +204,15 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
 
   /// No state for stale_timeout of ROS time (sim time in simulation, wall time on hardware),
   /// or for stale_wall_timeout of wall time (a world that stopped publishing /clock too).
+  /// On sim time the age is measured from the state's own send time (world time): /clock
+  /// arrives over TCP and may lag or burst relative to LCM, a receipt time would not be fair.
   void checkStale() {
     if (!link_->hasState() || stale_) {
       return;
     }
     const ros::Time now = ros::Time::now();
-    const double ros_age = (now - last_state_ros_).toSec();
+    const double ros_age =
+        ros::Time::isSimTime() ? now.toSec() - last_state_sent_ : (now - last_state_ros_).toSec();
     const double wall_age = (ros::WallTime::now() - last_state_wall_).toSec();
     const bool stale_ros = ros_age > stale_timeout_;
     const bool stale_wall =
@@ -302,6 +307,7 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
 
   // Written by the LCM thread.
   ros::Time last_state_ros_;
+  double last_state_sent_ = 0.0;
   ros::WallTime last_state_wall_;
   std::atomic<bool> stale_{false};
   std::atomic<int> world_state_{pfc_lcm::world_status_t::RUNNING};

@@ -111,7 +111,8 @@ class MujocoWorldNodelet : public nodelet::Nodelet {
  private:
   struct VehiclePublishers {
     ros::Publisher odometry;
-    ros::Publisher wrench;
+    ros::Publisher wrench;          // period mean (sim::VehicleTruth::external_wrench)
+    ros::Publisher wrench_instant;  // at t_k
     std::string frame;
   };
 
@@ -132,11 +133,15 @@ class MujocoWorldNodelet : public nodelet::Nodelet {
       p.odometry = nh.advertise<nav_msgs::Odometry>("/ground_truth/" + name + "/odometry", 100);
       p.wrench = nh.advertise<geometry_msgs::WrenchStamped>(
           "/ground_truth/" + name + "/external_wrench", 100);
+      p.wrench_instant = nh.advertise<geometry_msgs::WrenchStamped>(
+          "/ground_truth/" + name + "/external_wrench_instant", 100);
       p.frame = name + "/base_link";
       vehicle_pubs_.push_back(p);
     }
     payload_pub_ = nh.advertise<geometry_msgs::PoseStamped>("/ground_truth/payload/pose", 100);
     tensions_pub_ = nh.advertise<std_msgs::Float64MultiArray>("/ground_truth/wire_tensions", 100);
+    tensions_instant_pub_ =
+        nh.advertise<std_msgs::Float64MultiArray>("/ground_truth/wire_tensions_instant", 100);
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("/world_markers", 2);
     tf_ = std::make_unique<tf2_ros::TransformBroadcaster>();
     updater_ = std::make_unique<diagnostic_updater::Updater>(nh, pnh, getName());
@@ -263,6 +268,7 @@ class MujocoWorldNodelet : public nodelet::Nodelet {
       server_->openStep(static_cast<int64_t>(world_->step()));
       publishVehicles();
       measureRealTimeFactor();
+      reportAutopilotModes();
       if (config_.end_time > 0.0 && world_->time() >= config_.end_time - 1e-9) {
         return;
       }
@@ -392,12 +398,8 @@ class MujocoWorldNodelet : public nodelet::Nodelet {
       toMsg(x.angular_velocity, &odom->twist.twist.angular);
       p.odometry.publish(nav_msgs::OdometryConstPtr(odom));
 
-      geometry_msgs::WrenchStampedPtr wrench(new geometry_msgs::WrenchStamped);
-      wrench->header.stamp = stamp;
-      wrench->header.frame_id = "world";
-      toMsg(v.external_wrench.force, &wrench->wrench.force);
-      wrench->wrench.torque.z = v.external_wrench.yaw_torque;  // about z_B, as the estimator
-      p.wrench.publish(geometry_msgs::WrenchStampedConstPtr(wrench));
+      publishWrench(p.wrench, stamp, v.external_wrench);  // mean over the period
+      publishWrench(p.wrench_instant, stamp, v.external_wrench_instant);
 
       geometry_msgs::TransformStamped tf;
       tf.header.stamp = stamp;
@@ -440,17 +442,33 @@ class MujocoWorldNodelet : public nodelet::Nodelet {
       toMsg(truth.payload.orientation, &tf.transform.rotation);
       transforms.push_back(tf);
     }
+    publishTensions(tensions_pub_, truth, false);  // mean over the period
+    publishTensions(tensions_instant_pub_, truth, true);
+    tf_->sendTransform(transforms);
+    publishMarkers(stamp);
+  }
+
+  static void publishWrench(const ros::Publisher& pub, const ros::Time& stamp,
+                            const model::ExternalWrench& w) {
+    geometry_msgs::WrenchStampedPtr wrench(new geometry_msgs::WrenchStamped);
+    wrench->header.stamp = stamp;
+    wrench->header.frame_id = "world";
+    toMsg(w.force, &wrench->wrench.force);
+    wrench->wrench.torque.z = w.yaw_torque;  // about z_B, as the estimator
+    pub.publish(geometry_msgs::WrenchStampedConstPtr(wrench));
+  }
+
+  void publishTensions(const ros::Publisher& pub, const sim::GroundTruth& truth,
+                       bool instant) const {
     std_msgs::Float64MultiArrayPtr tensions(new std_msgs::Float64MultiArray);
     tensions->layout.dim.resize(1);
     tensions->layout.dim[0].label = wire_labels_;
     tensions->layout.dim[0].size = static_cast<uint32_t>(truth.wires.size());
     tensions->layout.dim[0].stride = static_cast<uint32_t>(truth.wires.size());
     for (const sim::WireTruth& w : truth.wires) {
-      tensions->data.push_back(w.tension);
+      tensions->data.push_back(instant ? w.tension_instant : w.tension);
     }
-    tensions_pub_.publish(std_msgs::Float64MultiArrayConstPtr(tensions));
-    tf_->sendTransform(transforms);
-    publishMarkers(stamp);
+    pub.publish(std_msgs::Float64MultiArrayConstPtr(tensions));
   }
 
   // --- markers: payload geoms and wires, from the MuJoCo model ---------------------------------
@@ -567,6 +585,26 @@ class MujocoWorldNodelet : public nodelet::Nodelet {
                           real_time_factor_, config_.lockstep ? "lockstep" : "paced");
   }
 
+  /// The autopilot's failsafe is a vehicle behaviour the user must hear about.
+  void reportAutopilotModes() {
+    autopilot_modes_.resize(world_->vehicleCount(), sim::AutopilotMode::kNormal);
+    for (int i = 0; i < world_->vehicleCount(); ++i) {
+      const sim::AutopilotMode mode = world_->autopilotMode(i);
+      if (mode == autopilot_modes_[i]) {
+        continue;
+      }
+      const std::string& name = world_->vehicleNames()[i];
+      if (mode == sim::AutopilotMode::kNormal) {
+        NODELET_INFO("MujocoWorld: %s autopilot back to normal at t = %.2f s", name.c_str(),
+                     world_->time());
+      } else {
+        NODELET_WARN("MujocoWorld: %s autopilot in %s at t = %.2f s (no usable command)",
+                     name.c_str(), sim::toString(mode), world_->time());
+      }
+      autopilot_modes_[i] = mode;
+    }
+  }
+
   double overallRealTimeFactor() const {
     const double wall = std::chrono::duration<double>(SteadyClock::now() - run_start_wall_).count();
     return wall > 0.0 ? (world_->time() - run_start_sim_) / wall : 0.0;
@@ -661,6 +699,7 @@ class MujocoWorldNodelet : public nodelet::Nodelet {
   std::vector<VehiclePublishers> vehicle_pubs_;
   ros::Publisher payload_pub_;
   ros::Publisher tensions_pub_;
+  ros::Publisher tensions_instant_pub_;
   ros::Publisher marker_pub_;
   std::unique_ptr<tf2_ros::TransformBroadcaster> tf_;
   std::unique_ptr<diagnostic_updater::Updater> updater_;
@@ -669,6 +708,7 @@ class MujocoWorldNodelet : public nodelet::Nodelet {
 
   // World thread only.
   pfc_lcm::rotor_speeds_t rotor_msg_{};
+  std::vector<sim::AutopilotMode> autopilot_modes_;
   std::vector<int> payload_geoms_;
   std::vector<int> wire_tendons_;
   std::string wire_labels_;

@@ -64,7 +64,7 @@ class RosSide {
   }
   void onLog(const rosgraph_msgs::Log::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex);
-    if (m->level >= rosgraph_msgs::Log::ERROR) logs.push_back(m->msg);
+    if (m->level >= rosgraph_msgs::Log::WARN) logs.push_back(m->msg);
   }
   std::size_t odometryCount() {
     std::lock_guard<std::mutex> lock(mutex);
@@ -230,7 +230,9 @@ TEST_F(BridgeBadInput, BodyTwistBadPacketsCommandsAndStaleStream) {
   EXPECT_GT(ros_side.odometryCount(), 3u);
 }
 
-/// The test is firefly1 of the MujocoWorld "silent_world": it answers 20 steps, then stops.
+/// The test is firefly1 of the MujocoWorld "silent_world": it answers steps 0-9 with hover,
+/// steps 10-19 with NaN commands (answered as "no command": the autopilot must fail safe and
+/// say so), then goes silent.
 class SilentVehicle : public bridge::VehicleLinkListener {
  public:
   void onState(const pfc_lcm::vehicle_state_t& s) override { last_step = s.step; }
@@ -264,7 +266,8 @@ TEST(WorldBadInput, LockstepTimeoutStopsTheWorldLoudly) {
     link.handle(0.01);
     if (link.hasState() && link.latestStep() > answered && link.latestStep() < 20) {
       answered = link.latestStep();
-      link.sendCommand({0.0, 0.0, 0.0, hover}, link.latestStateStamp());
+      const double thrust = answered < 10 ? hover : kNaN;
+      link.sendCommand({0.0, 0.0, 0.0, thrust}, link.latestStateStamp());
     }
   }
   EXPECT_EQ(answered, 19);
@@ -273,6 +276,9 @@ TEST(WorldBadInput, LockstepTimeoutStopsTheWorldLoudly) {
   EXPECT_EQ(listener.stopped_step, 20);
   EXPECT_NE(listener.stopped_detail.find("firefly1"), std::string::npos) << listener.stopped_detail;
   EXPECT_TRUE(waitFor([] { return g_ros->logged("MujocoWorld STOPPED"); }));
+  EXPECT_TRUE(waitFor([] { return g_ros->logged("firefly1 autopilot in failsafe_hold"); }))
+      << "10 steps (100 ms) without a usable command: the failsafe must engage and be reported";
+  EXPECT_EQ(link.counters().commands_rejected, 10u);
 }
 
 TEST(WorldBadInput, SceneThatDoesNotParseIsAClearError) {
