@@ -4,6 +4,7 @@
 
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <cmath>
@@ -57,6 +58,10 @@ struct Vehicle {
   NoiseSource rotor_noise;
   RotorSpeedMeasurement rotor_measurement;
   Eigen::Vector3d wind = Eigen::Vector3d::Zero();  // world frame, this physics step
+  // Sums over the physics steps of this control period (the truth's period mean):
+  // external force (world) and torque (body).
+  Eigen::Vector3d force_sum = Eigen::Vector3d::Zero();
+  Eigen::Vector3d torque_sum = Eigen::Vector3d::Zero();
 };
 
 struct Actor {
@@ -88,7 +93,9 @@ class MujocoWorld::Impl {
   model::RigidBodyState readState(const Vehicle& v) const;
   void applyActors(double time, bool advance_gusts);
   void physicsStep();
-  void refreshOutputs();
+  void accumulateTruth();
+  double wireTension(int tendon) const;
+  void refreshOutputs(int steps_in_period);
   void countWarnings();
   void checkDivergence();
 
@@ -104,6 +111,7 @@ class MujocoWorld::Impl {
   std::vector<std::string> names_;
   std::vector<Actor> actors_;
   std::vector<int> wire_tendons_;
+  std::vector<double> tension_sums_;  // per wire, this control period
   int payload_body_ = -1;
   GroundTruth truth_;
   WorldCounters counters_;
@@ -213,6 +221,7 @@ void MujocoWorld::Impl::setUpVehicles() {
   for (int t = 0; t < model_->ntendon; ++t) {
     if (model_->tendon_limited[t]) wire_tendons_.push_back(t);
   }
+  tension_sums_.assign(wire_tendons_.size(), 0.0);
 }
 
 void MujocoWorld::Impl::applyOverrides() {
@@ -311,7 +320,7 @@ void MujocoWorld::Impl::setInitialState() {
   for (std::size_t w = 0; w < wire_tendons_.size(); ++w) {
     truth_.wires[w].name = objectName(model_, mjOBJ_TENDON, wire_tendons_[w], "tendon");
   }
-  refreshOutputs();
+  refreshOutputs(0);  // no period yet: the means are the instant values
 }
 
 model::RigidBodyState MujocoWorld::Impl::readState(const Vehicle& v) const {
@@ -374,8 +383,35 @@ void MujocoWorld::Impl::physicsStep() {
   }
   mj_step2(model_, data_);
   checkDivergence();
+  accumulateTruth();
   for (Vehicle& v : vehicles_) v.estimator.record(readState(v), data_->time);
   ++counters_.physics_steps;
+}
+
+void MujocoWorld::Impl::accumulateTruth() {
+  // Right after mj_step2, qfrc_constraint and efc_force are the ones its forward part solved
+  // and its Euler update integrated (at the state before the update; qfrc_passive is from
+  // mj_step1 at that state, wind is what this step put into xfrc_applied). Summed here, they
+  // give the period's impulse; the next step's mj_step1 would not touch them.
+  for (Vehicle& v : vehicles_) {
+    const double* c = data_->qfrc_constraint + v.dof_adr;
+    const double* p = data_->qfrc_passive + v.dof_adr;
+    v.force_sum += Eigen::Vector3d(c[0] + p[0], c[1] + p[1], c[2] + p[2]) + v.wind;
+    v.torque_sum += Eigen::Vector3d(c[3] + p[3], c[4] + p[4], c[5] + p[5]);
+  }
+  for (std::size_t w = 0; w < wire_tendons_.size(); ++w) {
+    tension_sums_[w] += wireTension(wire_tendons_[w]);
+  }
+}
+
+double MujocoWorld::Impl::wireTension(int tendon) const {
+  double tension = 0.0;
+  for (int r = 0; r < data_->nefc; ++r) {
+    if (data_->efc_type[r] == mjCNSTR_LIMIT_TENDON && data_->efc_id[r] == tendon) {
+      tension += data_->efc_force[r];
+    }
+  }
+  return tension;
 }
 
 void MujocoWorld::Impl::checkDivergence() {
@@ -400,7 +436,9 @@ void MujocoWorld::Impl::countWarnings() {
   warnings_seen_ = total;
 }
 
-void MujocoWorld::Impl::refreshOutputs() {
+void MujocoWorld::Impl::refreshOutputs(int steps_in_period) {
+  // Means over the period's physics steps; with no period yet (t = 0), the instant values.
+  const double mean_scale = steps_in_period > 0 ? 1.0 / steps_in_period : 0.0;
   truth_.time = data_->time;
   truth_.step = counters_.control_steps;
   for (std::size_t i = 0; i < vehicles_.size(); ++i) {
@@ -412,8 +450,17 @@ void MujocoWorld::Impl::refreshOutputs() {
     // force, so it is added explicitly.
     const double* c = data_->qfrc_constraint + v.dof_adr;
     const double* p = data_->qfrc_passive + v.dof_adr;
-    t.external_wrench.force = Eigen::Vector3d(c[0] + p[0], c[1] + p[1], c[2] + p[2]) + v.wind;
-    t.external_torque_body = Eigen::Vector3d(c[3] + p[3], c[4] + p[4], c[5] + p[5]);
+    t.external_wrench_instant.force =
+        Eigen::Vector3d(c[0] + p[0], c[1] + p[1], c[2] + p[2]) + v.wind;
+    t.external_torque_body_instant = Eigen::Vector3d(c[3] + p[3], c[4] + p[4], c[5] + p[5]);
+    t.external_wrench_instant.yaw_torque = t.external_torque_body_instant.z();
+    if (steps_in_period > 0) {
+      t.external_wrench.force = v.force_sum * mean_scale;
+      t.external_torque_body = v.torque_sum * mean_scale;
+    } else {
+      t.external_wrench.force = t.external_wrench_instant.force;
+      t.external_torque_body = t.external_torque_body_instant;
+    }
     t.external_wrench.yaw_torque = t.external_torque_body.z();
     t.rotor_speeds = v.motors.speeds();
     t.rotor_speed_setpoints = v.autopilot.rotorSpeedSetpoints();
@@ -442,12 +489,8 @@ void MujocoWorld::Impl::refreshOutputs() {
     WireTruth& wt = truth_.wires[w];
     wt.length = data_->ten_length[t];
     wt.max_length = model_->tendon_range[2 * t + 1];
-    wt.tension = 0.0;
-    for (int r = 0; r < data_->nefc; ++r) {
-      if (data_->efc_type[r] == mjCNSTR_LIMIT_TENDON && data_->efc_id[r] == t) {
-        wt.tension += data_->efc_force[r];
-      }
-    }
+    wt.tension_instant = wireTension(t);
+    wt.tension = steps_in_period > 0 ? tension_sums_[w] * mean_scale : wt.tension_instant;
   }
   countWarnings();
 }
@@ -479,13 +522,19 @@ CommandResult MujocoWorld::Impl::setCommand(int index, const AttitudeThrustComma
 }
 
 void MujocoWorld::Impl::stepControlPeriod() {
+  for (Vehicle& v : vehicles_) {
+    v.force_sum.setZero();
+    v.torque_sum.setZero();
+  }
+  std::fill(tension_sums_.begin(), tension_sums_.end(), 0.0);
   for (int i = 0; i < kStepsPerControl; ++i) physicsStep();
   ++counters_.control_steps;
-  // Outputs at exactly t_k: actors at t_k, then a forward pass for the constraint forces.
+  // Instant outputs at exactly t_k: actors at t_k, then a forward pass for the constraint
+  // forces (it changes no state, so the period sums above stay what was integrated).
   applyActors(data_->time, false);
   mj_forward(model_, data_);
   checkDivergence();
-  refreshOutputs();
+  refreshOutputs(kStepsPerControl);
 }
 
 const Vehicle& MujocoWorld::Impl::vehicle(int index) const {

@@ -26,10 +26,17 @@ struct VehicleTruth {
   model::RigidBodyState state;
   /// Every force on the vehicle that is not its own rotors or gravity: contacts, wires
   /// (constraint forces of its free joint), passive forces and wind. Force in the world frame,
-  /// yaw torque about z_B (the convention of the estimator).
+  /// yaw torque about z_B (the convention of the estimator). The MEAN over the physics steps of
+  /// the last control period, each step's value as the integrator applied it: the impulse of
+  /// the period divided by its length, what a 100 Hz estimator can see. A taut wire's soft
+  /// limit may chatter faster than 10 ms; this mean does not alias it.
   model::ExternalWrench external_wrench;
-  /// The full external torque about the centre of mass, body frame [N m].
+  /// The full external torque about the centre of mass, body frame [N m], period mean.
   Eigen::Vector3d external_torque_body = Eigen::Vector3d::Zero();
+  /// The same two at the instant t_k (a forward pass at the end of the period). Consistent
+  /// with the state and the geometry at t_k, but it samples any chatter.
+  model::ExternalWrench external_wrench_instant;
+  Eigen::Vector3d external_torque_body_instant = Eigen::Vector3d::Zero();
   model::RotorVector rotor_speeds = model::RotorVector::Zero();           // rad/s, true
   model::RotorVector rotor_speed_setpoints = model::RotorVector::Zero();  // from the mixer
   AutopilotMode mode = AutopilotMode::kNormal;
@@ -48,9 +55,10 @@ struct PayloadTruth {
 /// A wire: a spatial tendon with an upper length limit (slack below it).
 struct WireTruth {
   std::string name;
-  double tension = 0.0;     // N, >= 0, the force of the tendon's length-limit constraint
-  double length = 0.0;      // m, current end-to-end length along its path
-  double max_length = 0.0;  // m, the limit (rest length of the taut wire)
+  double tension = 0.0;          // N, >= 0, the length-limit constraint's force, period mean
+  double tension_instant = 0.0;  // N, >= 0, the same at the instant t_k
+  double length = 0.0;           // m, current end-to-end length along its path
+  double max_length = 0.0;       // m, the limit (rest length of the taut wire)
 };
 
 /// Everything the world knows that the flight code does not.
