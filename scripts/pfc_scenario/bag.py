@@ -1,4 +1,5 @@
 """The end-of-run handshake with `rosbag record` and reading its bag into numpy arrays."""
+import collections
 import os
 import time
 
@@ -21,6 +22,40 @@ def stop_recorder(node_name, bag_path, timeout=30.0):
             return bag_path
         time.sleep(0.1)
     raise RuntimeError("recorder %s did not close %s within %.0f s" % (node_name, bag_path, timeout))
+
+
+VehicleTopics = collections.namedtuple(
+    "VehicleTopics", ["true_wrench", "status", "odometry", "wrench", "reference"])
+
+
+def vehicle_topics(mav):
+    """The topics a single-vehicle scenario records of `mav`: true external wrench and pose
+    (ground truth), admittance status, estimated external wrench, admittance reference."""
+    return VehicleTopics(true_wrench="/ground_truth/%s/external_wrench" % mav,
+                         status="/%s/status" % mav,
+                         odometry="/ground_truth/%s/odometry" % mav,
+                         wrench="/%s/external_wrench" % mav,
+                         reference="/%s/reference" % mav)
+
+
+def position_xyz(msg):
+    """[x, y, z] of a PoseStamped's or an Odometry's position."""
+    p = msg.pose.pose.position if hasattr(msg.pose, "pose") else msg.pose.position
+    return [p.x, p.y, p.z]
+
+
+def wrench_force(msg):
+    """[x, y, z] of a WrenchStamped's force."""
+    f = msg.wrench.force
+    return [f.x, f.y, f.z]
+
+
+def vehicle_extractors(topics, status):
+    """read_topics extractors of a vehicle's standard recording (topics: VehicleTopics): true
+    and estimated external force and the true and reference positions as xyz, the admittance
+    status through status(msg) -> list of floats."""
+    return {topics.odometry: position_xyz, topics.true_wrench: wrench_force,
+            topics.wrench: wrench_force, topics.status: status, topics.reference: position_xyz}
 
 
 def read_topics(bag_path, extractors):
@@ -50,6 +85,21 @@ def resample(t_src, v_src, t_dst):
     for j in range(v_src.shape[1]):
         out[:, j] = np.interp(t_dst, t_src, v_src[:, j], left=np.nan, right=np.nan)
     return out
+
+
+def resample_or_nan(t_src, v_src, t_dst, columns):
+    """resample() that also takes a stream with fewer than 2 samples (e.g. never published):
+    then `columns` columns of NaN."""
+    if len(t_src) < 2:
+        return np.full((len(t_dst), columns), np.nan)
+    return resample(t_src, v_src, t_dst)
+
+
+def require_recording(bag_path, times, start, minimum=100):
+    """RuntimeError unless every time array in `times` has at least `minimum` samples and the
+    first (the analysis' time base) begins at or before `start`: a truncated recording."""
+    if min(len(t) for t in times) < minimum or times[0][0] > start:
+        raise RuntimeError("the recording in %s is incomplete" % bag_path)
 
 
 def wait_for_sim_time(timeout_wall=60.0):
@@ -97,6 +147,11 @@ def centred_moving_average(t, values, window):
     for j in range(values.shape[1]):
         out[:, j] = np.convolve(values[:, j], kernel, mode="same") / counts
     return out
+
+
+def largest_gap(times, t0, t1):
+    """max_gap() over several streams' sample times: the longest a stream was silent."""
+    return max(max_gap(t, t0, t1) for t in times)
 
 
 def max_gap(t, t0, t1):

@@ -5,6 +5,24 @@ import math
 import os
 
 import numpy as np
+import rospy
+
+
+def clear_stale_metrics(out_dir):
+    """Creates out_dir and removes an earlier run's metrics.json from it: a run that fails
+    never leaves someone else's metrics next to its own outputs."""
+    os.makedirs(out_dir, exist_ok=True)
+    stale = os.path.join(out_dir, "metrics.json")
+    if os.path.exists(stale):
+        os.remove(stale)
+
+
+def drop_non_finite(metrics, tag):
+    """Removes (with a warning) the metrics that are not finite numbers (missing data)."""
+    for key in [k for k, v in metrics.items() if not math.isfinite(v)]:
+        rospy.logwarn("%s: metric %s is not finite (missing data): left out", tag, key)
+        metrics.pop(key)
+    return metrics
 
 
 def write_metrics(out_dir, metrics):
@@ -20,6 +38,14 @@ def write_metrics(out_dir, metrics):
     with open(path, "w") as f:
         json.dump(flat, f, indent=2, sort_keys=True)
         f.write("\n")
+    return path
+
+
+def write_and_log_metrics(tag, out_dir, metrics):
+    """write_metrics(), then logs the path and every metric on one line; returns the path."""
+    path = write_metrics(out_dir, metrics)
+    rospy.loginfo("%s: metrics written to %s: %s", tag, path,
+                  ", ".join("%s=%.4g" % kv for kv in sorted(metrics.items())))
     return path
 
 

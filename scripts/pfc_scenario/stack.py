@@ -1,12 +1,20 @@
 """Start-up and shut-down of a lockstep scenario: wait until every observer and the vehicle
 stack have subscribed, then load the MujocoWorld nodelet (so no second of the run is missed at
 many times real time), run until a sim time, and unload the world again."""
+import contextlib
 import signal
 import subprocess
 import time
 
 import rosgraph
 import rospy
+
+from . import bag
+
+# What the vehicle manager subscribes once the whole stack driven by desired poses and
+# trajectories is up (admittance controller, force estimator, MPC, hardware bridge).
+ADMITTANCE_STACK_INPUTS = ("desired_pose", "desired_trajectory", "rotor_speeds",
+                           "command/attitude_thrust")
 
 
 def wait_until_subscribed(node, topic, timeout=120.0):
@@ -22,20 +30,47 @@ def wait_until_subscribed(node, topic, timeout=120.0):
         time.sleep(0.1)
 
 
-def wait_for_vehicle_stack(mav, topics, recorder=None, recorder_topic=None, timeout=120.0):
-    """Waits for the recorder (if any) and for the vehicle manager `/<mav>/<mav>_manager` to
-    subscribe each of `topics` (relative to the vehicle namespace)."""
+def wait_for_vehicle_stack(mav, topics, recorder=None, recorder_topic=None, timeout=120.0,
+                           publishers=()):
+    """Waits for the recorder (if any), for the vehicle manager `/<mav>/<mav>_manager` to
+    subscribe each of `topics` (relative to the vehicle namespace) and for each of the driver's
+    `publishers` to have a subscriber connected."""
     if recorder:
         wait_until_subscribed(recorder, recorder_topic, timeout)
     manager = "/%s/%s_manager" % (mav, mav)
     for topic in topics:
         wait_until_subscribed(manager, "/%s/%s" % (mav, topic), timeout)
+    for publisher in publishers:
+        wait_for_publisher_connections(publisher)
 
 
 def start_world(manager, name):
     """Loads the MujocoWorld nodelet `name` (private parameters set by the launch file)."""
     return subprocess.Popen(["/usr/lib/nodelet/nodelet", "load",
                              "passive_force_control/MujocoWorld", manager, "__name:=" + name])
+
+
+def start_world_from_params(tag):
+    """Loads the world named by the private parameters ~world_nodelet (default mujoco_world)
+    into ~world_manager (default /world_manager)."""
+    manager = rospy.get_param("~world_manager", "/world_manager")
+    rospy.loginfo("%s: stack up; loading the world into %s", tag, manager)
+    return start_world(manager, rospy.get_param("~world_nodelet", "mujoco_world"))
+
+
+@contextlib.contextmanager
+def loaded_world(tag, recorder=None, recorded_topics=()):
+    """Context of a run: loads the world (start_world_from_params), waits until sim time runs
+    and `recorder` has a live connection on each of `recorded_topics` (each connects on its
+    own), yields the loader process and unloads the world on the way out, also on errors."""
+    world = start_world_from_params(tag)
+    try:
+        bag.wait_for_sim_time()
+        for topic in recorded_topics:
+            wait_until_connected(recorder, topic)
+        yield world
+    finally:
+        stop_world(world)
 
 
 def stop_world(process):
@@ -48,9 +83,10 @@ def stop_world(process):
             process.kill()
 
 
-def run_until(end_time, world, tag, on_tick=None, log_period=10.0):
-    """Sleeps (wall) until sim time reaches end_time; on_tick(now) is called every loop.
-    Raises RuntimeError if the world loader dies. Returns False on ROS shutdown."""
+def run_until(end_time, world, tag, on_tick=None, log_period=10.0, pace=None):
+    """Sleeps until sim time reaches end_time; on_tick(now) is called every loop, pace() sleeps
+    between loops (default 5 ms wall; e.g. a rospy.Rate's sleep). Raises RuntimeError if the
+    world loader (None: not ours) dies. Returns False on ROS shutdown."""
     last_log = -1e9
     while not rospy.is_shutdown():
         now = rospy.Time.now().to_sec()
@@ -63,7 +99,10 @@ def run_until(end_time, world, tag, on_tick=None, log_period=10.0):
             raise RuntimeError("the world nodelet loader exited (code %s)" % world.returncode)
         if on_tick is not None:
             on_tick(now)
-        time.sleep(0.005)
+        if pace is not None:
+            pace()
+        else:
+            time.sleep(0.005)
     return False
 
 
@@ -98,13 +137,27 @@ def wait_for_publisher_connections(publisher, count=1, timeout=60.0):
         time.sleep(0.02)
 
 
-def wait_for(predicate, timeout, world, what):
-    """Polls predicate() until true; RuntimeError after `timeout` s of sim time or if the
-    world loader exits."""
+def wait_for(predicate, timeout, world, what, detail=None):
+    """Polls predicate() until true; RuntimeError after `timeout` s of sim time (with detail(),
+    if given, in the message) or if the world loader exits."""
     deadline = rospy.Time.now().to_sec() + timeout
     while not rospy.is_shutdown() and not predicate():
         if rospy.Time.now().to_sec() > deadline:
-            raise RuntimeError("%s did not happen within %.1f s (sim)" % (what, timeout))
+            raise RuntimeError("%s did not happen within %.1f s (sim)%s" % (
+                what, timeout, "" if detail is None else ": " + detail()))
         if world is not None and world.poll() is not None:
             raise RuntimeError("the world nodelet loader exited (code %s)" % world.returncode)
         time.sleep(0.002)
+
+
+def wait_or_log(predicate, timeout, world, what, tag):
+    """wait_for() that logs a timeout as an error and returns False instead of raising: the
+    run goes on and its metrics say what happened. A dead world loader still raises."""
+    try:
+        wait_for(predicate, timeout, world, what)
+        return True
+    except RuntimeError as e:
+        if world is not None and world.poll() is not None:
+            raise
+        rospy.logerr("%s: %s", tag, e)
+        return False

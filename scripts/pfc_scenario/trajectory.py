@@ -8,19 +8,44 @@ from geometry_msgs.msg import PoseStamped, Transform, Twist
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
 
-def pose(position, yaw=0.0, frame="world"):
+def pose(position, yaw=0.0, frame="world", stamp=None):
+    """A PoseStamped at `position` with heading `yaw`, stamped `stamp` (default: now)."""
     msg = PoseStamped()
     msg.header.frame_id = frame
-    msg.header.stamp = rospy.Time.now()
+    msg.header.stamp = rospy.Time.now() if stamp is None else stamp
     msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = [float(v) for v in position]
     msg.pose.orientation.w = math.cos(yaw / 2.0)
     msg.pose.orientation.z = math.sin(yaw / 2.0)
     return msg
 
 
-def hold_publisher(mav, topic="desired_pose"):
+def hold_publisher(mav, topic="desired_pose", queue_size=1):
     """A latched desired-pose publisher in the vehicle namespace."""
-    return rospy.Publisher("/%s/%s" % (mav, topic), PoseStamped, queue_size=1, latch=True)
+    return rospy.Publisher("/%s/%s" % (mav, topic), PoseStamped, queue_size=queue_size,
+                           latch=True)
+
+
+def hold_at(mav, position, yaw=0.0):
+    """Publishes a latched desired pose (the stack gets it whenever it subscribes); returns the
+    publisher, which must be kept."""
+    publisher = hold_publisher(mav)
+    publisher.publish(pose(position, yaw))
+    return publisher
+
+
+def trajectory_publisher(mav, topic="desired_trajectory"):
+    """A latched desired-trajectory publisher in the vehicle namespace."""
+    return rospy.Publisher("/%s/%s" % (mav, topic), MultiDOFJointTrajectory, queue_size=1,
+                           latch=True)
+
+
+def send_straight_line(publisher, start, end, speed, ramp_time, lead=0.5):
+    """Publishes straight_line(start, end, ...) starting `lead` s of sim time from now (time
+    for it to arrive). Returns (start time, duration) [s, sim]."""
+    t0 = rospy.Time.now().to_sec() + lead
+    msg, duration = straight_line(start, end, speed, ramp_time, t0)
+    publisher.publish(msg)
+    return t0, duration
 
 
 def trapezoid(distance, speed, ramp_time):

@@ -1,0 +1,37 @@
+"""The driver node itself: checked private parameters and the entry point."""
+import math
+
+import rospy
+
+
+def is_finite(value):
+    """True for a finite int or float (a YAML string or list is not a number)."""
+    return isinstance(value, (int, float)) and math.isfinite(value)
+
+
+def is_positive(value):
+    """True for a finite number > 0."""
+    return is_finite(value) and value > 0.0
+
+
+def is_finite_vector(value, size=3):
+    """True for a list or tuple of `size` finite numbers."""
+    return isinstance(value, (list, tuple)) and len(value) == size and all(
+        is_finite(v) for v in value)
+
+
+def checked_param(name, default, check, what):
+    """The private parameter ~name (default when unset); RuntimeError naming the key, its value
+    and `what` is expected when check(value) is false."""
+    value = rospy.get_param("~" + name, default)
+    if not check(value):
+        raise RuntimeError("parameter ~%s = %r: %s" % (name, value, what))
+    return value
+
+
+def run_main(main):
+    """Runs main() and returns its result; a ROS shutdown while it blocks ends it quietly."""
+    try:
+        return main()
+    except rospy.ROSInterruptException:
+        return None
