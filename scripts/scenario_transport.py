@@ -13,13 +13,17 @@ import sys
 import numpy as np
 import rospy
 import yaml
-from geometry_msgs.msg import PoseStamped
 from nav_msgs.msg import Odometry
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from pfc_scenario import bag as bagtools  # noqa: E402
 from pfc_scenario import outputs  # noqa: E402
+from pfc_scenario import plots  # noqa: E402
+from pfc_scenario import stack  # noqa: E402
+from pfc_scenario import trajectory as ptraj  # noqa: E402
 from pfc_scenario.profile import WaypointProfile  # noqa: E402
+
+TAG = "transport"
 
 
 def load_config(path):
@@ -99,38 +103,24 @@ def wait_for_start_positions(names, timeout=60.0):
     return starts
 
 
-def yaw_free_pose(p, stamp):
-    msg = PoseStamped()
-    msg.header.stamp = stamp
-    msg.header.frame_id = "world"
-    msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = p[0], p[1], p[2]
-    msg.pose.orientation.w = math.cos(0.5 * p[3])
-    msg.pose.orientation.z = math.sin(0.5 * p[3])
-    return msg
-
-
 def fly(cfg, schedule):
-    pubs = {n: rospy.Publisher("/%s/desired_pose" % n, PoseStamped, queue_size=10, latch=True)
-            for n in schedule.profiles}
-    rate = rospy.Rate(float(cfg.get("publish_rate", 20.0)))
-    end = schedule.end + 1.0
-    last_log = 0.0
-    while not rospy.is_shutdown():
-        now = rospy.Time.now()
-        t = now.to_sec()
-        if t >= end:
-            break
+    """Publishes every vehicle's desired pose at ~publish_rate (sim time) until 1 s after the
+    schedule's end; False on ROS shutdown."""
+    pubs = {n: ptraj.hold_publisher(n, queue_size=10) for n in schedule.profiles}
+
+    def publish(t):
+        stamp = rospy.Time.from_sec(t)
         for name, prof in schedule.profiles.items():
-            pubs[name].publish(yaw_free_pose(prof.sample(t), now))
-        if t - last_log >= 10.0:
-            rospy.loginfo("transport: t = %.0f of %.0f s sim time", t - schedule.t0, end - schedule.t0)
-            last_log = t
-        rate.sleep()
+            p = prof.sample(t)
+            pubs[name].publish(ptraj.pose(p[:3], p[3], stamp=stamp))
+
+    rate = rospy.Rate(float(cfg.get("publish_rate", 20.0)))
+    return stack.run_until(schedule.end + 1.0, None, TAG, on_tick=publish, pace=rate.sleep)
 
 
-def pose_xyz(msg):
-    p = msg.pose.pose.position if hasattr(msg.pose, "pose") else msg.pose.position
-    return [p.x, p.y, p.z]
+def force_torque_z(msg):
+    """[F_x, F_y, F_z, tau_z] of a WrenchStamped."""
+    return bagtools.wrench_force(msg) + [msg.wrench.torque.z]
 
 
 def tilt_deg(msg):
@@ -144,17 +134,16 @@ def analyse(cfg, schedule, bag_path, out_dir, k_z):
     master = cfg["master"]
     slaves = list(cfg["slaves"])
     names = [master] + slaves
-    ex = {"/ground_truth/payload/pose": pose_xyz,
+    topics = {n: bagtools.vehicle_topics(n) for n in names}
+    ex = {"/ground_truth/payload/pose": bagtools.position_xyz,
           "/ground_truth/wire_tensions": lambda m: list(m.data)}
     for n in names:
-        ex["/ground_truth/%s/odometry" % n] = lambda m: pose_xyz(m) + tilt_deg(m)
-        ex["/%s/desired_pose" % n] = pose_xyz
-        ex["/%s/reference" % n] = pose_xyz
-        ex["/%s/external_wrench" % n] = lambda m: [m.wrench.force.x, m.wrench.force.y,
-                                                   m.wrench.force.z, m.wrench.torque.z]
-        ex["/ground_truth/%s/external_wrench" % n] = lambda m: [
-            m.wrench.force.x, m.wrench.force.y, m.wrench.force.z, m.wrench.torque.z]
-        ex["/%s/status" % n] = lambda m: [m.state] + list(m.wrench) + list(m.offset)
+        ex[topics[n].odometry] = lambda m: bagtools.position_xyz(m) + tilt_deg(m)
+        ex["/%s/desired_pose" % n] = bagtools.position_xyz
+        ex[topics[n].reference] = bagtools.position_xyz
+        ex[topics[n].wrench] = force_torque_z
+        ex[topics[n].true_wrench] = force_torque_z
+        ex[topics[n].status] = lambda m: [m.state] + list(m.wrench) + list(m.offset)
     data = bagtools.read_topics(bag_path, ex)
     for topic, (t, _) in data.items():
         if len(t) == 0:
@@ -162,12 +151,11 @@ def analyse(cfg, schedule, bag_path, out_dir, k_z):
 
     t_grid = np.arange(schedule.t0, schedule.end, 0.02)
     P = bagtools.resample(*data["/ground_truth/payload/pose"], t_grid)
-    truth = {n: bagtools.resample(*data["/ground_truth/%s/odometry" % n], t_grid) for n in names}
+    truth = {n: bagtools.resample(*data[topics[n].odometry], t_grid) for n in names}
     desired = {n: bagtools.resample(*data["/%s/desired_pose" % n], t_grid) for n in names}
-    est = {n: bagtools.resample(*data["/%s/external_wrench" % n], t_grid) for n in names}
-    gt_w = {n: bagtools.resample(*data["/ground_truth/%s/external_wrench" % n], t_grid)
-            for n in names}
-    status = {n: bagtools.resample(*data["/%s/status" % n], t_grid) for n in names}
+    est = {n: bagtools.resample(*data[topics[n].wrench], t_grid) for n in names}
+    gt_w = {n: bagtools.resample(*data[topics[n].true_wrench], t_grid) for n in names}
+    status = {n: bagtools.resample(*data[topics[n].status], t_grid) for n in names}
     t_ten, ten = data["/ground_truth/wire_tensions"]
     keep = (t_ten >= schedule.t0) & (t_ten <= schedule.end)
     t_ten, ten = t_ten[keep], ten[keep]
@@ -246,9 +234,7 @@ def plot(c, names, master, slaves, t_ten, ten, schedule, out_dir):
     ax.grid(True)
     ax.legend(fontsize=7)
     ax.set_title("Transport: paths on the xy plane (cf. paper Fig. 9)")
-    fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "transport_xy.png"), dpi=110)
-    plt.close(fig)
+    plots.save_figure(fig, out_dir, "transport_xy.png", dpi=110)
 
     fig, axs = plt.subplots(4, 1, figsize=(9, 10), sharex=True)
     t = c["t"]
@@ -270,9 +256,7 @@ def plot(c, names, master, slaves, t_ten, ten, schedule, out_dir):
         a.axvline(schedule.lift_start - schedule.t0, color="g", lw=0.5)
         a.axvline(schedule.path_start - schedule.t0, color="g", lw=0.5)
     fig.suptitle("Slave %s: position, estimated vs. true force (cf. paper Fig. 10)" % s)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "transport_slave.png"), dpi=110)
-    plt.close(fig)
+    plots.save_figure(fig, out_dir, "transport_slave.png", dpi=110)
 
 
 def main():
@@ -289,22 +273,18 @@ def main():
     k_z = admittance_stiffness_z(rospy.get_param("~slave_admittance_config"))
     if not k_z > 0.0:
         raise ValueError("the slave's k_z must be > 0 for the altitude-loss prediction")
-    os.makedirs(out_dir, exist_ok=True)
-    stale = os.path.join(out_dir, "metrics.json")
-    if os.path.exists(stale):
-        os.remove(stale)
+    outputs.clear_stale_metrics(out_dir)
     bagtools.wait_for_sim_time()
     names = [cfg["master"]] + list(cfg["slaves"])
     starts = wait_for_start_positions(names)
     schedule = Schedule(cfg, starts, rospy.Time.now().to_sec())
     rospy.loginfo("transport: master %s, slaves %s, %.0f s of sim time", cfg["master"],
                   cfg["slaves"], schedule.end - schedule.t0)
-    fly(cfg, schedule)
+    if not fly(cfg, schedule):
+        return 0
     bagtools.stop_recorder(recorder, bag_path)
     metrics = analyse(cfg, schedule, bag_path, out_dir, k_z)
-    outputs.write_metrics(out_dir, metrics)
-    for k in sorted(metrics):
-        rospy.loginfo("transport metric %-28s %.4g", k, metrics[k])
+    outputs.write_and_log_metrics(TAG, out_dir, metrics)
     return 0
 
 

@@ -18,128 +18,77 @@ recorder and writes into ~out_dir metrics.json, wall_collision.csv, wall_collisi
 - impacts: contact episodes (separated by > contact_gap without contact); second_impact (0/1);
   collision_held (the FSM stayed in COLLISION to the end).
 """
-import math
 import os
 import sys
-import time
 
 import numpy as np
 import rospy
-from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
-from geometry_msgs.msg import Transform, Twist
 
 from passive_force_control.msg import AdmittanceStatus
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from pfc_scenario import bag as pbag  # noqa: E402
+from pfc_scenario import node  # noqa: E402
 from pfc_scenario import outputs  # noqa: E402
+from pfc_scenario import plots  # noqa: E402
 from pfc_scenario import stack  # noqa: E402
 from pfc_scenario import trajectory as ptraj  # noqa: E402
+from pfc_scenario.status import FsmWatch  # noqa: E402
 
 TAG = "wall_collision"
 COLLISION = AdmittanceStatus.COLLISION
 ENGAGED = AdmittanceStatus.ENGAGED
 
 
-def param(name, default, check, what):
-    value = rospy.get_param("~" + name, default)
-    if not check(value):
-        raise RuntimeError("parameter ~%s = %r: %s" % (name, value, what))
-    return value
-
-
-def finite3(v):
-    return isinstance(v, (list, tuple)) and len(v) == 3 and all(
-        isinstance(x, (int, float)) and math.isfinite(x) for x in v)
-
-
-def positive(v):
-    return isinstance(v, (int, float)) and math.isfinite(v) and v > 0.0
-
-
 def main():
     rospy.init_node("wall_collision_driver")
     out_dir = rospy.get_param("~out_dir")
     mav = rospy.get_param("~mav_name", "firefly1")
-    start = [float(v) for v in param("start_position", [0.0, 1.0, 1.0], finite3, "3 finite numbers")]
-    speed = float(param("approach_speed", 1.2, positive, "must be > 0"))
-    accel_time = float(param("approach_acceleration_time", 0.8, positive, "must be > 0"))
-    target_y = float(param("approach_target_y", -3.0, lambda v: math.isfinite(v) and v < start[1],
-                           "must be finite and below the start's y"))
-    contact_threshold = float(param("contact_force_threshold", 0.5, positive, "must be > 0"))
-    contact_gap = float(param("contact_gap", 0.2, positive, "must be > 0"))
-    observe = float(param("observe_after_detection", 6.0, positive, "must be > 0"))
-    settle_window = float(param("settle_window", 1.0, lambda v: positive(v) and v < observe,
-                                "must be > 0 and < observe_after_detection"))
-    engage_timeout = float(param("engage_timeout", 20.0, positive, "must be > 0"))
+    positive = (node.is_positive, "must be > 0")
+    start = [float(v) for v in node.checked_param("start_position", [0.0, 1.0, 1.0],
+                                                  node.is_finite_vector, "3 finite numbers")]
+    speed = float(node.checked_param("approach_speed", 1.2, *positive))
+    accel_time = float(node.checked_param("approach_acceleration_time", 0.8, *positive))
+    target_y = float(node.checked_param(
+        "approach_target_y", -3.0, lambda v: node.is_finite(v) and v < start[1],
+        "must be finite and below the start's y"))
+    contact_threshold = float(node.checked_param("contact_force_threshold", 0.5, *positive))
+    contact_gap = float(node.checked_param("contact_gap", 0.2, *positive))
+    observe = float(node.checked_param("observe_after_detection", 6.0, *positive))
+    settle_window = float(node.checked_param(
+        "settle_window", 1.0, lambda v: node.is_positive(v) and v < observe,
+        "must be > 0 and < observe_after_detection"))
+    engage_timeout = float(node.checked_param("engage_timeout", 20.0, *positive))
     recorder = rospy.get_param("~recorder", "/wall_collision_recorder")
     bag_path = rospy.get_param("~bag", os.path.join(out_dir, "wall_collision.bag"))
-    os.makedirs(out_dir, exist_ok=True)
-    stale = os.path.join(out_dir, "metrics.json")
-    if os.path.exists(stale):
-        os.remove(stale)
+    outputs.clear_stale_metrics(out_dir)
 
-    status = {"msg": None, "collision_at": None}
-
-    def on_status(msg):
-        status["msg"] = msg
-        if msg.state == COLLISION and status["collision_at"] is None:
-            status["collision_at"] = msg.header.stamp.to_sec()
-
-    rospy.Subscriber("/%s/status" % mav, AdmittanceStatus, on_status, queue_size=10)
-    pub = rospy.Publisher("/%s/desired_trajectory" % mav, MultiDOFJointTrajectory, queue_size=1,
-                          latch=True)
-    pose_pub = ptraj.hold_publisher(mav)
-    pose_pub.publish(ptraj.pose(start))
-    truth_topic = "/ground_truth/%s/external_wrench" % mav
-    stack.wait_for_vehicle_stack(mav, ("desired_pose", "desired_trajectory", "rotor_speeds",
-                                       "command/attitude_thrust"), recorder, truth_topic)
-    stack.wait_for_publisher_connections(pose_pub)
-    stack.wait_for_publisher_connections(pub)
-    rospy.loginfo("%s: stack up; loading the world", TAG)
-    world = stack.start_world(rospy.get_param("~world_manager", "/world_manager"),
-                              rospy.get_param("~world_nodelet", "mujoco_world"))
-    try:
-        pbag.wait_for_sim_time()
-        # every topic the recorder records (each connects on its own)
-        for topic in (truth_topic, "/%s/status" % mav, "/ground_truth/%s/odometry" % mav,
-                      "/%s/external_wrench" % mav, "/%s/reference" % mav):
-            stack.wait_until_connected(recorder, topic)
+    fsm = FsmWatch(mav, watch=(COLLISION,))
+    traj_pub = ptraj.trajectory_publisher(mav)
+    pose_pub = ptraj.hold_at(mav, start)
+    topics = pbag.vehicle_topics(mav)
+    stack.wait_for_vehicle_stack(mav, stack.ADMITTANCE_STACK_INPUTS, recorder, topics.true_wrench,
+                                 publishers=(pose_pub, traj_pub))
+    with stack.loaded_world(TAG, recorder, topics) as world:
         # The FSM checks for collisions only once calibrated (paper V-C): wait for ENGAGED.
-        deadline = rospy.Time.now().to_sec() + engage_timeout
-        while not rospy.is_shutdown() and (status["msg"] is None or status["msg"].state != ENGAGED):
-            if rospy.Time.now().to_sec() > deadline:
-                raise RuntimeError("the admittance FSM did not engage within %.0f s (state %s)" % (
-                    engage_timeout, status["msg"].state_name if status["msg"] else "none"))
-            if world.poll() is not None:
-                raise RuntimeError("the world nodelet loader exited")
-            time.sleep(0.005)
-        t_go = rospy.Time.now().to_sec() + 0.5
-        traj, duration = ptraj.straight_line(start, [start[0], target_y, start[2]], speed,
-                                             accel_time, t_go)
-        pub.publish(traj)
+        fsm.wait_for_state(ENGAGED, engage_timeout, world, "the admittance FSM engaging")
+        t_go, duration = ptraj.send_straight_line(traj_pub, start,
+                                                  [start[0], target_y, start[2]], speed,
+                                                  accel_time)
         rospy.loginfo("%s: engaged; approach at %.2f m/s from %.2f s (sim)", TAG, speed, t_go)
         # Until the detection (or the trajectory has ended without one), then observe.
-        while not rospy.is_shutdown() and status["collision_at"] is None:
-            if rospy.Time.now().to_sec() > t_go + duration + 2.0:
-                rospy.logerr("%s: no collision detected", TAG)
-                break
-            if world.poll() is not None:
-                raise RuntimeError("the world nodelet loader exited")
-            time.sleep(0.002)
-        detected = status["collision_at"]
+        stack.wait_or_log(lambda: fsm.first(COLLISION) is not None,
+                          t_go + duration + 2.0 - rospy.Time.now().to_sec(), world,
+                          "the FSM detecting the collision", TAG)
+        detected = fsm.first(COLLISION)
         end_time = (detected if detected is not None else rospy.Time.now().to_sec()) + observe
         finished = stack.run_until(end_time, world, TAG)
-    finally:
-        stack.stop_world(world)
     if not finished:
         return
     pbag.stop_recorder(recorder, bag_path)
     metrics = analyse(bag_path, mav, t_go, end_time, contact_threshold, contact_gap,
                       settle_window, out_dir)
-    path = outputs.write_metrics(out_dir, metrics)
-    rospy.loginfo("%s: metrics written to %s: %s", TAG, path,
-                  ", ".join("%s=%.4g" % kv for kv in sorted(metrics.items())))
+    outputs.write_and_log_metrics(TAG, out_dir, metrics)
 
 
 def episodes(t, active, gap):
@@ -155,38 +104,26 @@ def episodes(t, active, gap):
 
 def analyse(bag_path, mav, t_go, end_time, contact_threshold, contact_gap, settle_window,
             out_dir):
-    odom = "/ground_truth/%s/odometry" % mav
-    truth = "/ground_truth/%s/external_wrench" % mav
-    est = "/%s/external_wrench" % mav
-    stat = "/%s/status" % mav
-    ref = "/%s/reference" % mav
-    force = lambda m: [m.wrench.force.x, m.wrench.force.y, m.wrench.force.z]  # noqa: E731
-    data = pbag.read_topics(bag_path, {
-        odom: lambda m: [m.pose.pose.position.x, m.pose.pose.position.y, m.pose.pose.position.z],
-        truth: force,
-        est: force,
-        stat: lambda m: [m.state, m.safe_position.x, m.safe_position.y, m.safe_position.z],
-        ref: lambda m: [m.pose.position.x, m.pose.position.y, m.pose.position.z],
-    })
-    t, p = data[odom]
-    t_f, f_true = data[truth]
-    t_e, f_est = data[est]
-    t_s, s = data[stat]
-    t_r, r = data[ref]
-    if min(len(t), len(t_f), len(t_e), len(t_s)) < 100 or t[0] > t_go:
-        raise RuntimeError("the recording in %s is incomplete" % bag_path)
+    topics = pbag.vehicle_topics(mav)
+    data = pbag.read_topics(bag_path, pbag.vehicle_extractors(
+        topics, lambda m: [m.state, m.safe_position.x, m.safe_position.y, m.safe_position.z]))
+    t, p = data[topics.odometry]
+    t_f, f_true = data[topics.true_wrench]
+    t_e, f_est = data[topics.wrench]
+    t_s, s = data[topics.status]
+    t_r, r = data[topics.reference]
+    pbag.require_recording(bag_path, (t, t_f, t_e, t_s), t_go)
     f_true_t = pbag.resample(t_f, f_true, t)
     f_true_n = np.linalg.norm(f_true_t, axis=1)
     contact = (f_true_n > contact_threshold) & (t >= t_go)
     impacts = episodes(t, contact, contact_gap)
     m = {"impacts": float(len(impacts)), "second_impact": float(len(impacts) > 1),
          "approach_start_s": t_go}
-    m["max_truth_gap_s"] = max(pbag.max_gap(t, t_go, t[-1]), pbag.max_gap(t_f, t_go, t[-1]),
-                               pbag.max_gap(t_s, t_go, t[-1]))
+    m["max_truth_gap_s"] = pbag.largest_gap((t, t_f, t_s), t_go, t[-1])
     state = pbag.step_lookup(t_s, s[:, 0], t)
     collided = np.nonzero(s[:, 0] == COLLISION)[0]
     f_est_t = pbag.resample(t_e, f_est, t)
-    ref_t = pbag.resample(t_r, r, t) if len(t_r) > 1 else np.full_like(p, np.nan)
+    ref_t = pbag.resample_or_nan(t_r, r, t, 3)
     v = np.gradient(p, t, axis=0)
     if impacts:
         onset = impacts[0][0]
@@ -241,23 +178,13 @@ def plot(out_dir, c, m):
     axes[1].plot(t, c["force_est_y"], "C3", lw=1.0, label="estimated F_y")
     axes[1].set_ylabel("F_y [N]")
     axes[1].legend(loc="best", fontsize=8)
-    axes[2].step(t, c["fsm_state"], where="post")
-    axes[2].set_yticks([0, 1, 2, 3])
-    axes[2].set_yticklabels(["idle", "calibrating", "engaged", "collision"])
+    plots.fsm_state_axis(axes[2], t, c["fsm_state"])
     axes[2].set_xlabel("sim time [s]")
-    for ax in axes:
-        ax.grid(True)
-        for key in ("contact_onset_s", "detection_s"):
-            if key in m:
-                ax.axvline(m[key], color="0.5", lw=0.8, ls="--")
+    plots.mark_events(axes, m, ("contact_onset_s", "detection_s"))
     fig.suptitle("wall_collision (paper VI-C): detection %.3f s after contact, peak %.1f N" % (
         m.get("detection_latency_s", float("nan")), m.get("peak_force_N", float("nan"))))
-    fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "wall_collision.png"), dpi=100)
+    plots.save_figure(fig, out_dir, "wall_collision.png")
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except rospy.ROSInterruptException:
-        pass
+    node.run_main(main)

@@ -19,20 +19,23 @@ same YAML the world runs), so nothing here duplicates the scene.
 """
 import math
 import os
-import signal
-import subprocess
 import sys
-import time
 
 import numpy as np
-import rosgraph
 import rospy
 import yaml
-from geometry_msgs.msg import PoseStamped
 
 sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))
 from pfc_scenario import bag as pbag  # noqa: E402
+from pfc_scenario import node  # noqa: E402
 from pfc_scenario import outputs  # noqa: E402
+from pfc_scenario import plots  # noqa: E402
+from pfc_scenario import stack  # noqa: E402
+from pfc_scenario import trajectory as ptraj  # noqa: E402
+
+TAG = "leash"
+# admittance controller, force estimator, MPC, hardware bridge
+STACK_INPUTS = ("desired_pose", "rotor_speeds", "reference", "command/attitude_thrust")
 
 
 class HandProfile:
@@ -84,102 +87,30 @@ def main():
     if len(hover) != 3 or not all(math.isfinite(v) for v in hover) or not observe > 0:
         raise RuntimeError("hover_position must be 3 finite numbers and observe_after_release > 0")
     hand = HandProfile(world_config, hand_target)
-    os.makedirs(out_dir, exist_ok=True)
-    stale = os.path.join(out_dir, "metrics.json")
-    if os.path.exists(stale):
-        os.remove(stale)  # never leave an earlier run's metrics next to this run's outputs
+    outputs.clear_stale_metrics(out_dir)
     end_time = hand.release + observe + 1.0
-    rospy.loginfo("leash: drag %.2f-%.2f s, release %.2f s, observing until %.2f s (sim time)",
-                  hand.drag_start, hand.drag_end, hand.release, end_time)
+    rospy.loginfo("%s: drag %.2f-%.2f s, release %.2f s, observing until %.2f s (sim time)",
+                  TAG, hand.drag_start, hand.drag_end, hand.release, end_time)
 
-    pub = rospy.Publisher("/%s/desired_pose" % mav, PoseStamped, queue_size=1, latch=True)
-    msg = PoseStamped()
-    msg.header.frame_id = "world"
-    msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = hover
-    msg.pose.orientation.w = math.cos(hover_yaw / 2.0)
-    msg.pose.orientation.z = math.sin(hover_yaw / 2.0)
-    pub.publish(msg)  # latched: the admittance controller gets it whenever it subscribes
-
+    pose_pub = ptraj.hold_at(mav, hover, hover_yaw)  # noqa: F841 (kept: latched)
     # Lockstep runs many times faster than real time: the world may start only once everything
     # that observes or takes part in the run is up.
-    wait_until_subscribed(recorder, "/ground_truth/%s/odometry" % mav)
-    manager = "/%s/%s" % (mav, mav_manager(mav))
-    for topic in ("desired_pose", "rotor_speeds", "reference", "command/attitude_thrust"):
-        # admittance controller, force estimator, MPC, hardware bridge
-        wait_until_subscribed(manager, "/%s/%s" % (mav, topic))
-    world = start_world(rospy.get_param("~world_manager", "/world_manager"),
-                        rospy.get_param("~world_nodelet", "mujoco_world"))
-    try:
-        pbag.wait_for_sim_time()
-        last_log = -1e9
-        while not rospy.is_shutdown() and rospy.Time.now().to_sec() < end_time:
-            now = rospy.Time.now().to_sec()
-            if now - last_log > 10.0:
-                rospy.loginfo("leash: sim time %.1f / %.1f s", now, end_time)
-                last_log = now
-            if world.poll() is not None:
-                raise RuntimeError("the world nodelet loader exited (code %s)" % world.returncode)
-            time.sleep(0.02)
-    finally:
-        stop_world(world)
-    if rospy.is_shutdown():
+    stack.wait_for_vehicle_stack(mav, STACK_INPUTS, recorder, pbag.vehicle_topics(mav).odometry)
+    with stack.loaded_world(TAG) as world:
+        finished = stack.run_until(end_time, world, TAG)
+    if not finished:
         return
     pbag.stop_recorder(recorder, bag_path)
     metrics = analyse(bag_path, mav, hand, observe, out_dir)
-    path = outputs.write_metrics(out_dir, metrics)
-    rospy.loginfo("leash: metrics written to %s: %s", path,
-                  ", ".join("%s=%.4g" % kv for kv in sorted(metrics.items())))
-
-
-def mav_manager(mav):
-    return "%s_manager" % mav
-
-
-def wait_until_subscribed(node, topic, timeout=120.0):
-    """Blocks until `node` (e.g. the recorder) has subscribed `topic` at the master."""
-    master = rosgraph.Master(rospy.get_name())
-    deadline = time.monotonic() + timeout
-    while not rospy.is_shutdown():
-        _, subscribers, _ = master.getSystemState()
-        if any(t == topic and node in nodes for t, nodes in subscribers):
-            return
-        if time.monotonic() > deadline:
-            raise RuntimeError("%s did not subscribe %s within %.0f s" % (node, topic, timeout))
-        time.sleep(0.1)
-
-
-def start_world(manager, name):
-    """Loads the MujocoWorld nodelet (its private parameters are set by the launch file)."""
-    rospy.loginfo("leash: recorder and vehicle stack up; loading the world into %s", manager)
-    return subprocess.Popen(["/usr/lib/nodelet/nodelet", "load", "passive_force_control/MujocoWorld",
-                             manager, "__name:=" + name])
-
-
-def stop_world(process):
-    if process.poll() is None:
-        process.send_signal(signal.SIGINT)  # the loader unloads the nodelet on SIGINT
-        try:
-            process.wait(timeout=10.0)
-        except subprocess.TimeoutExpired:
-            process.kill()
+    outputs.write_and_log_metrics(TAG, out_dir, metrics)
 
 
 def analyse(bag_path, mav, hand, observe, out_dir):
-    truth_topic = "/ground_truth/%s/odometry" % mav
-    topics = {
-        truth_topic: lambda m: [m.pose.pose.position.x, m.pose.pose.position.y,
-                                m.pose.pose.position.z],
-        "/ground_truth/%s/external_wrench" % mav: lambda m: [m.wrench.force.x, m.wrench.force.y,
-                                                            m.wrench.force.z],
-        "/%s/external_wrench" % mav: lambda m: [m.wrench.force.x, m.wrench.force.y,
-                                                m.wrench.force.z],
-        "/%s/reference" % mav: lambda m: [m.pose.position.x, m.pose.position.y,
-                                          m.pose.position.z],
-        "/%s/status" % mav: lambda m: [m.state, float(m.stale_wrench)],
-        "/ground_truth/wire_tensions": lambda m: [max(m.data) if len(m.data) else 0.0],
-    }
-    data = pbag.read_topics(bag_path, topics)
-    t_truth, p_truth = data[truth_topic]
+    topics = pbag.vehicle_topics(mav)
+    extractors = pbag.vehicle_extractors(topics, lambda m: [m.state, float(m.stale_wrench)])
+    extractors["/ground_truth/wire_tensions"] = lambda m: [max(m.data) if len(m.data) else 0.0]
+    data = pbag.read_topics(bag_path, extractors)
+    t_truth, p_truth = data[topics.odometry]
     if len(t_truth) < 100:
         raise RuntimeError("only %d ground-truth samples in %s" % (len(t_truth), bag_path))
     if t_truth[0] > hand.drag_start - 1.0:
@@ -190,20 +121,16 @@ def analyse(bag_path, mav, hand, observe, out_dir):
     h = hand.at(t)
 
     def res(topic, cols):
-        ts, vs = data[topic]
-        if len(ts) < 2:
-            return np.full((len(t), cols), np.nan)
-        return pbag.resample(ts, vs, t)
+        return pbag.resample_or_nan(*data[topic], t, cols)
 
-    ref = res("/%s/reference" % mav, 3)
-    f_est = res("/%s/external_wrench" % mav, 3)
-    f_true = res("/ground_truth/%s/external_wrench" % mav, 3)
-    t_status, v_status = data["/%s/status" % mav]
+    ref = res(topics.reference, 3)
+    f_est = res(topics.wrench, 3)
+    f_true = res(topics.true_wrench, 3)
+    t_status, v_status = data[topics.status]
     tension_series = res("/ground_truth/wire_tensions", 1)[:, 0]
     state = np.full(len(t), np.nan)
     if len(t_status):
-        idx = np.clip(np.searchsorted(t_status, t, side="right") - 1, 0, len(t_status) - 1)
-        state = v_status[idx, 0]
+        state = pbag.step_lookup(t_status, v_status[:, 0], t)
 
     def value_at(series, when):
         return np.array([np.interp(when, t, series[:, j]) for j in range(series.shape[1])])
@@ -251,9 +178,7 @@ def analyse(bag_path, mav, hand, observe, out_dir):
         "drag_end_s": float(hand.drag_end),
         "release_s": float(hand.release),
     }
-    for key in [k for k, v in metrics.items() if not math.isfinite(v)]:
-        rospy.logwarn("leash: metric %s is not finite (missing data): left out", key)
-        metrics.pop(key)
+    outputs.drop_non_finite(metrics, TAG)
 
     cols = {"t": t}
     for name, series in (("vehicle", p), ("hand", h), ("reference", ref), ("force_est", f_est),
@@ -305,12 +230,8 @@ def plot(out_dir, t, p, h, ref, f_est, f_true, horizontal, d0, hand, metrics):
                  (metrics["follow_rms_m"], metrics["displacement_error_m"],
                   metrics["drift_after_release_m"]), fontsize=9)
     ax.legend(loc="best", fontsize=8)
-    fig.tight_layout()
-    fig.savefig(os.path.join(out_dir, "leash.png"), dpi=110)
+    plots.save_figure(fig, out_dir, "leash.png", dpi=110)
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except rospy.ROSInterruptException:
-        pass
+    node.run_main(main)
