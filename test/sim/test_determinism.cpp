@@ -54,12 +54,16 @@ std::vector<double> flyTransport(std::uint64_t seed, int steps, std::vector<doub
         log.push_back(v.state.position[j]);
         log.push_back(v.state.velocity[j]);
         log.push_back(v.external_wrench.force[j]);
+        log.push_back(v.external_wrench_instant.force[j]);
       }
       log.push_back(v.state.orientation.w());
       log.push_back(v.rotor_speeds[3]);
     }
     for (int j = 0; j < 3; ++j) log.push_back(t.payload.position[j]);
-    for (const WireTruth& w : t.wires) log.push_back(w.tension);
+    for (const WireTruth& w : t.wires) {
+      log.push_back(w.tension);
+      log.push_back(w.tension_instant);
+    }
   }
   return log;
 }

@@ -60,36 +60,44 @@ TEST(WorldPhysics, SlackWireCarriesNothing) {
   }
 }
 
-// The wire is tied off-centre, so it also exerts a torque; the truth (free-joint generalized
-// constraint force) must equal tension * wire direction, and the torque (body frame) must be
-// the lever arm's, as long as the vehicle is tilted and turning.
+// The wire is tied off-centre, so it also exerts a torque; the instant truth (free-joint
+// generalized constraint force at t_k) must equal tension * wire direction, and the torque
+// (body frame) must be the lever arm's, as long as the vehicle is tilted and turning. The
+// period mean is the mean of such forces along a wire that turns only a little in 10 ms: its
+// magnitude cannot exceed the mean tension and falls short of it only by that turning.
 TEST(WorldPhysics, GroundTruthWrenchEqualsWireForce) {
   MujocoWorld world(testSceneConfig("wire_probe.xml"));
   const int wire = wireIndex(world.groundTruth(), "probe_wire");
   ASSERT_GE(wire, 0);
   int taut_steps = 0;
   double max_tilt = 0.0;
+  double max_mean_gap = 0.0;
   for (int k = 0; k < 200; ++k) {
     // Pitch away from the hook (at +x) until the wire is taut and the vehicle hangs in it.
     world.setCommand(0, AttitudeThrustCommand{0.1, -0.2, 0.3, 1.53 * 9.81 * 1.05}, world.time());
     world.stepControlPeriod();
     const GroundTruth& t = world.groundTruth();
-    const double tension = t.wires[wire].tension;
+    const double tension = t.wires[wire].tension_instant;
     const Eigen::Vector3d site = sitePosition(world, "firefly1_side");
     const Eigen::Vector3d hook = sitePosition(world, "hook_eye");
     const Eigen::Vector3d force = tension * (hook - site).normalized();
     const VehicleTruth& v = t.vehicles[0];
     const Eigen::Vector3d torque_world = (site - v.state.position).cross(force);
     const Eigen::Vector3d torque_body = v.state.orientation.conjugate() * torque_world;
-    EXPECT_NEAR((v.external_wrench.force - force).norm(), 0.0, 1e-6) << "step " << k;
-    EXPECT_NEAR((v.external_torque_body - torque_body).norm(), 0.0, 1e-6) << "step " << k;
-    EXPECT_NEAR(v.external_wrench.yaw_torque, torque_body.z(), 1e-6);
+    EXPECT_NEAR((v.external_wrench_instant.force - force).norm(), 0.0, 1e-6) << "step " << k;
+    EXPECT_NEAR((v.external_torque_body_instant - torque_body).norm(), 0.0, 1e-6) << "step " << k;
+    EXPECT_NEAR(v.external_wrench_instant.yaw_torque, torque_body.z(), 1e-6);
+    const double mean_tension = t.wires[wire].tension;
+    EXPECT_LE(v.external_wrench.force.norm(), mean_tension + 1e-9) << "step " << k;
+    EXPECT_EQ(v.external_wrench.yaw_torque, v.external_torque_body.z());
+    max_mean_gap = std::max(max_mean_gap, mean_tension - v.external_wrench.force.norm());
     if (tension > 1.0) ++taut_steps;
     max_tilt =
         std::max(max_tilt, std::acos(std::min(1.0, v.state.orientation.toRotationMatrix()(2, 2))));
   }
-  EXPECT_GT(taut_steps, 50);  // the comparison ran with real forces ...
-  EXPECT_GT(max_tilt, 0.1);   // ... on a tilted vehicle (body frame != world frame)
+  EXPECT_GT(taut_steps, 50);      // the comparison ran with real forces ...
+  EXPECT_GT(max_tilt, 0.1);       // ... on a tilted vehicle (body frame != world frame)
+  EXPECT_LT(max_mean_gap, 1e-3);  // measured 1.4e-5 N: the wire turns little in 10 ms
 }
 
 TEST(WorldPhysics, WindIsPartOfTheExternalWrench) {
@@ -143,6 +151,49 @@ TEST(WorldPhysics, WallPeakReactionAtImpactSpeed) {
   // Physics, not a constant: a slower impact gives a proportionally smaller peak.
   const double slow = wallPeakForce(1, 0.6);
   EXPECT_LT(slow, 0.7 * peak);
+}
+
+// A weight drops 2 cm onto a wire under a hovering vehicle, bounces and then hangs. The wire
+// pulls the weight and the vehicle equally, so the period-mean force on the vehicle is what
+// changed the weight's momentum in that period: -m (g + dv/T), to rounding. The instant samples
+// at t_k obey no such balance while the wire snaps. Once the weight hangs, the mean is its
+// weight within 1 % (and equals the instant value).
+TEST(WorldPhysics, PeriodMeanForceIsTheImpulseOfThePeriod) {
+  MujocoWorld world(testSceneConfig("hanging_weight.xml"));
+  const int wire = wireIndex(world.groundTruth(), "hang_wire");
+  ASSERT_GE(wire, 0);
+  const mjModel* m = world.mujocoModel();
+  const int weight_dof = m->jnt_dofadr[mj_name2id(m, mjOBJ_JOINT, "weight_joint")];
+  const double mass = 0.4;
+  const double weight = mass * 9.81;
+  const double period = world.controlPeriod();
+  const double hover_thrust = (1.53 + mass) * 9.81;
+  double vz = world.mujocoData()->qvel[weight_dof + 2];
+  double max_impulse_error = 0.0;
+  double max_instant_error = 0.0;
+  int slack_periods = 0;
+  for (int k = 0; k < 400; ++k) {
+    world.setCommand(0, AttitudeThrustCommand{0, 0, 0, hover_thrust}, world.time());
+    world.stepControlPeriod();
+    const VehicleTruth& v = world.groundTruth().vehicles[0];
+    const double vz_next = world.mujocoData()->qvel[weight_dof + 2];
+    // Momentum of the weight (vertical): m dv = (T_up - m g) T, the vehicle feels -T_up.
+    const double impulse_force = -mass * (9.81 + (vz_next - vz) / period);
+    vz = vz_next;
+    max_impulse_error =
+        std::max(max_impulse_error, std::abs(v.external_wrench.force.z() - impulse_force));
+    max_instant_error =
+        std::max(max_instant_error, std::abs(v.external_wrench_instant.force.z() - impulse_force));
+    if (world.groundTruth().wires[wire].tension_instant == 0.0 && k > 0) ++slack_periods;
+    if (k >= 300) {  // hanging still
+      EXPECT_NEAR(-v.external_wrench.force.z(), weight, 0.01 * weight) << "step " << k;
+      EXPECT_NEAR(v.external_wrench.force.z(), v.external_wrench_instant.force.z(), 1e-9);
+      EXPECT_NEAR(world.groundTruth().wires[wire].tension, weight, 0.01 * weight);
+    }
+  }
+  EXPECT_LT(max_impulse_error, 1e-6 * weight);
+  EXPECT_GT(max_instant_error, 0.2 * weight);  // the instants do alias the bounce ...
+  EXPECT_GT(slack_periods, 0);                 // ... in which the wire went slack
 }
 
 }  // namespace
