@@ -62,11 +62,8 @@ def main():
     outputs.clear_stale_metrics(out_dir)
 
     fsm = FsmWatch(mav)
-    traj_pub = ptraj.trajectory_publisher(mav)
-    pose_pub = ptraj.hold_at(mav, start)
     topics = pbag.vehicle_topics(mav)
-    stack.wait_for_vehicle_stack(mav, stack.ADMITTANCE_STACK_INPUTS, recorder, topics.true_wrench,
-                                 publishers=(pose_pub, traj_pub))
+    traj_pub, _hold_pub = stack.wait_for_admittance_stack(mav, start, recorder, topics.true_wrench)
     with stack.loaded_world(TAG, recorder, topics) as world:
         fsm.wait_for_state(ENGAGED, engage_timeout, world, "the admittance FSM engaging by itself")
         t_go, duration = ptraj.send_straight_line(traj_pub, start,
@@ -142,8 +139,7 @@ def analyse(bag_path, mav, t_go, contact_threshold, f_bar, out_dir):
 
 
 def plot(out_dir, c, m):
-    plt = outputs.figure()
-    fig, axes = plt.subplots(3, 1, figsize=(10, 9), sharex=True)
+    fig, axes = plots.fsm_scenario_axes()
     t = c["t"]
     axes[0].plot(t, c["reference_z"], "C1", label="admittance reference z")
     axes[0].plot(t, c["z"], "C0", label="vehicle z (truth)")
@@ -153,9 +149,8 @@ def plot(out_dir, c, m):
     axes[1].plot(t, c["force_est_z"], "C3", lw=1.0, label="estimated F_z")
     axes[1].set_ylabel("F_z [N]")
     axes[1].legend(loc="best", fontsize=8)
-    plots.fsm_state_axis(axes[2], t, c["fsm_state"])
-    axes[2].set_xlabel("sim time [s]")
-    plots.mark_events(axes, m, ("touchdown_s", "fbar_exceeded_s", "disengage_s"))
+    plots.state_panel_and_events(axes, t, c["fsm_state"], m,
+                                 ("touchdown_s", "fbar_exceeded_s", "disengage_s"))
     fig.suptitle("landing (paper V-D): disengaged %.3f s after touchdown, reference drift %.3f m"
                  % (m.get("disengage_delay_s", float("nan")), m.get("reference_drift_m",
                                                                      float("nan"))))

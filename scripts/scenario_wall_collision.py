@@ -64,11 +64,8 @@ def main():
     outputs.clear_stale_metrics(out_dir)
 
     fsm = FsmWatch(mav, watch=(COLLISION,))
-    traj_pub = ptraj.trajectory_publisher(mav)
-    pose_pub = ptraj.hold_at(mav, start)
     topics = pbag.vehicle_topics(mav)
-    stack.wait_for_vehicle_stack(mav, stack.ADMITTANCE_STACK_INPUTS, recorder, topics.true_wrench,
-                                 publishers=(pose_pub, traj_pub))
+    traj_pub, _hold_pub = stack.wait_for_admittance_stack(mav, start, recorder, topics.true_wrench)
     with stack.loaded_world(TAG, recorder, topics) as world:
         # The FSM checks for collisions only once calibrated (paper V-C): wait for ENGAGED.
         fsm.wait_for_state(ENGAGED, engage_timeout, world, "the admittance FSM engaging")
@@ -166,8 +163,7 @@ def analyse(bag_path, mav, t_go, end_time, contact_threshold, contact_gap, settl
 
 
 def plot(out_dir, c, m):
-    plt = outputs.figure()
-    fig, axes = plt.subplots(3, 1, figsize=(10, 9), sharex=True)
+    fig, axes = plots.fsm_scenario_axes()
     t = c["t"]
     axes[0].plot(t, c["reference_y"], "C1", label="reference y (MPC input)")
     axes[0].plot(t, c["y"], "C0", label="vehicle y (truth)")
@@ -178,9 +174,8 @@ def plot(out_dir, c, m):
     axes[1].plot(t, c["force_est_y"], "C3", lw=1.0, label="estimated F_y")
     axes[1].set_ylabel("F_y [N]")
     axes[1].legend(loc="best", fontsize=8)
-    plots.fsm_state_axis(axes[2], t, c["fsm_state"])
-    axes[2].set_xlabel("sim time [s]")
-    plots.mark_events(axes, m, ("contact_onset_s", "detection_s"))
+    plots.state_panel_and_events(axes, t, c["fsm_state"], m,
+                                 ("contact_onset_s", "detection_s"))
     fig.suptitle("wall_collision (paper VI-C): detection %.3f s after contact, peak %.1f N" % (
         m.get("detection_latency_s", float("nan")), m.get("peak_force_N", float("nan"))))
     plots.save_figure(fig, out_dir, "wall_collision.png")

@@ -4,6 +4,23 @@ import os
 FSM_STATE_NAMES = ("idle", "calibrating", "engaged", "collision")  # AdmittanceStatus.state
 
 
+def fsm_scenario_axes(figsize=(10, 9)):
+    """A figure of three stacked axes on shared sim time (e.g. position, force, FSM state);
+    returns (figure, axes)."""
+    from . import outputs
+
+    plt = outputs.figure()
+    return plt.subplots(3, 1, figsize=figsize, sharex=True)
+
+
+def state_panel_and_events(axes, t, state, metrics, events):
+    """Draws the FSM state on the last of `axes` (x label: sim time) and marks the `events`
+    (metric keys holding times) on all of them (mark_events)."""
+    fsm_state_axis(axes[-1], t, state)
+    axes[-1].set_xlabel("sim time [s]")
+    mark_events(axes, metrics, events)
+
+
 def fsm_state_axis(ax, t, state):
     """Draws the admittance FSM state over t as a step plot with the state names as ticks."""
     ax.step(t, state, where="post")

@@ -10,6 +10,7 @@ import rosgraph
 import rospy
 
 from . import bag
+from . import trajectory
 
 # What the vehicle manager subscribes once the whole stack driven by desired poses and
 # trajectories is up (admittance controller, force estimator, MPC, hardware bridge).
@@ -42,6 +43,18 @@ def wait_for_vehicle_stack(mav, topics, recorder=None, recorder_topic=None, time
         wait_until_subscribed(manager, "/%s/%s" % (mav, topic), timeout)
     for publisher in publishers:
         wait_for_publisher_connections(publisher)
+
+
+def wait_for_admittance_stack(mav, hold_position, recorder, recorder_topic):
+    """Holds `mav` at hold_position (latched desired pose), then waits until the recorder has
+    subscribed recorder_topic and the admittance-driven stack (ADMITTANCE_STACK_INPUTS) is up
+    and connected to the driver's desired pose and trajectory. Returns (trajectory publisher,
+    hold publisher); keep both."""
+    trajectory_pub = trajectory.trajectory_publisher(mav)
+    hold_pub = trajectory.hold_at(mav, hold_position)
+    wait_for_vehicle_stack(mav, ADMITTANCE_STACK_INPUTS, recorder, recorder_topic,
+                           publishers=(hold_pub, trajectory_pub))
+    return trajectory_pub, hold_pub
 
 
 def start_world(manager, name):
