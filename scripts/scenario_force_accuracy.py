@@ -8,13 +8,14 @@ wire and the flight controller make of it: it is read from ground truth. This no
 hover reference, loads the world once the recorder and the stack are up, runs until the hand's
 profile has ended (plus end_margin), stops the recorder and writes into ~out_dir:
 
-- rms_fx, rms_fy, rms_fz [N]: RMS of (estimate - truth) per world axis over
+- rms_fx, rms_fy, rms_fz [N]: RMS of (estimate - truth) per world axis over every sample in
   [analysis_start, end], the truth interpolated at each estimate's stamp (the estimate describes
-  the state at its stamp; with the VI stand-in that is ~15 ms before it is published);
-  the truth averaged over ~truth_average_window (centred) because its single samples alias the
-  wire's constraint chatter; rms_f*_instantaneous against the raw samples;
-  samples where the wire snaps between slack and taut within that window are left out
-  (truth_chatter_fraction; rms_f*_all keeps them);
+  the state at its stamp; with the VI stand-in that is ~15 ms before it is published). The
+  truth is the world's period-mean external force (docs/world.md: the impulse of each 10 ms
+  control period over its length, placed at the middle of its period), averaged over
+  ~truth_average_window (centred, no lag): where the wire snaps taut it really bounces at
+  ~10 Hz, faster than the estimator's ~0.2 s force bandwidth (and than a force sensor's);
+- rms_fx_direct, ...: the same against the unaveraged period means (the bounce included);
 - rms_fx_pull, ...: the same over the samples where the wire pulls (|F_true| > threshold);
 - peak_true_fx_N, ...: largest |F_true| per axis (the pulls happened), estimate_coverage (the
   fraction of 100 Hz estimate samples present: the estimator publishes only while valid);
@@ -58,17 +59,9 @@ class HandCycle:
         self.period = float(prof.get("period", 0.0))
 
 
-def wire_chatter(t, f, window, pull_threshold, slack=0.05):
-    """Samples whose centred `window` holds both a slack (|F| <= slack N) and a pulling
-    (|F| > pull_threshold) ground-truth sample: the wire snaps between them faster than the
-    truth is sampled."""
-    n = np.linalg.norm(f, axis=1)
-    dt = float(np.median(np.diff(t))) if len(t) > 1 else 0.01
-    half = max(int(round(window / dt / 2.0)), 1)
-    kernel = np.ones(2 * half + 1)
-    has_slack = np.convolve((n <= slack).astype(float), kernel, mode="same") > 0
-    has_pull = np.convolve((n > pull_threshold).astype(float), kernel, mode="same") > 0
-    return has_slack & has_pull
+# The world's control period: each ground-truth force is the mean over the period that ends at
+# its stamp, so it belongs to the period's middle.
+CONTROL_PERIOD = 0.01
 
 
 def pose_msg(position, yaw):
@@ -164,10 +157,11 @@ def analyse(bag_path, mav, hover, origin, analysis_start, end_time, pull_thresho
         odom_topic: lambda m: [m.pose.pose.position.x, m.pose.pose.position.y,
                                m.pose.pose.position.z],
     })
-    t_true, f_true_raw = data[true_topic]
+    t_true, f_true_src = data[true_topic]
     t_est, f_est = data[est_topic]
     t_odom, p_odom = data[odom_topic]
-    t_true, t_est, t_odom = t_true - origin, t_est - origin, t_odom - origin
+    t_true = t_true - origin - 0.5 * CONTROL_PERIOD  # a period mean describes its middle
+    t_est, t_odom = t_est - origin, t_odom - origin
     if len(t_true) < 100 or len(t_est) < 100:
         raise RuntimeError("too few samples in %s: %d truth, %d estimates"
                            % (bag_path, len(t_true), len(t_est)))
@@ -176,40 +170,22 @@ def analyse(bag_path, mav, hover, origin, analysis_start, end_time, pull_thresho
     sel = (t_est >= analysis_start) & (t_est <= end_time)
     t = t_est[sel]
     f_est = f_est[sel]
-    # The world's truth is the constraint force at each 100 Hz sample instant; a taut wire's
-    # limit constraint chatters between 0 and about twice its mean within the 1 kHz physics
-    # steps, so single samples alias. The motion (and hence the estimate) follows the mean:
-    # the headline RMS compares with the truth averaged over truth_window (centred, no lag);
-    # the *_instantaneous RMS with the raw samples.
-    f_true_inst = pbag.resample(t_true, f_true_raw, t)
-    f_true = pbag.resample(t_true, pbag.centred_moving_average(t_true, f_true_raw, truth_window), t)
-    # Where the wire snaps between slack and taut from one 100 Hz sample to the next, even the
-    # mean of the samples is aliased (not the force that moved the vehicle): those samples are
-    # flagged and left out of the headline RMS (rms_f*_all keeps them; truth_chatter_fraction
-    # says how much was left out).
-    chatter_src = wire_chatter(t_true, f_true_raw, truth_window, pull_threshold)
-    chatter = pbag.step_lookup(t_true, chatter_src.astype(float), t) > 0.5
+    f_direct = pbag.resample(t_true, f_true_src, t)
+    f_true = pbag.resample(t_true, pbag.centred_moving_average(t_true, f_true_src, truth_window), t)
     p = pbag.resample(t_odom, p_odom, t)
-    ok = np.all(np.isfinite(f_true), axis=1)
-    t, f_est, f_true, f_true_inst, p = t[ok], f_est[ok], f_true[ok], f_true_inst[ok], p[ok]
-    chatter = chatter[ok]
-    clean = ~chatter
-    err_all = f_est - f_true
-    rms_all = np.sqrt(np.mean(err_all ** 2, axis=0))
-    rms_inst = np.sqrt(np.mean((f_est - f_true_inst) ** 2, axis=0))
-    err = err_all[clean]
-    f_true_clean = f_true[clean]
+    ok = np.all(np.isfinite(f_true), axis=1) & np.all(np.isfinite(f_direct), axis=1)
+    t, f_est, f_true, f_direct, p = t[ok], f_est[ok], f_true[ok], f_direct[ok], p[ok]
+    err = f_est - f_true
     rms = np.sqrt(np.mean(err ** 2, axis=0))
+    rms_direct = np.sqrt(np.mean((f_est - f_direct) ** 2, axis=0))
     in_window = (t_true >= analysis_start) & (t_true <= end_time)
-    pulling = np.linalg.norm(f_true_clean, axis=1) > pull_threshold
+    pulling = np.linalg.norm(f_true, axis=1) > pull_threshold
     rms_pull = np.sqrt(np.mean(err[pulling] ** 2, axis=0)) if np.any(pulling) else rms * np.nan
     expected = (end_time - analysis_start) * 100.0
     metrics = {
         "rms_fx": rms[0], "rms_fy": rms[1], "rms_fz": rms[2],
-        "rms_fx_all": rms_all[0], "rms_fy_all": rms_all[1], "rms_fz_all": rms_all[2],
-        "truth_chatter_fraction": float(np.mean(chatter)),
-        "rms_fx_instantaneous": rms_inst[0], "rms_fy_instantaneous": rms_inst[1],
-        "rms_fz_instantaneous": rms_inst[2],
+        "rms_fx_direct": rms_direct[0], "rms_fy_direct": rms_direct[1],
+        "rms_fz_direct": rms_direct[2],
         "truth_average_window_s": truth_window,
         "rms_fx_pull": rms_pull[0], "rms_fy_pull": rms_pull[1], "rms_fz_pull": rms_pull[2],
         "mean_error_fx": float(np.mean(err[:, 0])), "mean_error_fy": float(np.mean(err[:, 1])),
@@ -233,27 +209,24 @@ def analyse(bag_path, mav, hover, origin, analysis_start, end_time, pull_thresho
     for j, axis in enumerate("xyz"):
         cols["force_true_" + axis] = f_true[:, j]
     for j, axis in enumerate("xyz"):
-        cols["force_true_instantaneous_" + axis] = f_true_inst[:, j]
+        cols["force_true_period_mean_" + axis] = f_direct[:, j]
     for j, axis in enumerate("xyz"):
         cols["force_est_" + axis] = f_est[:, j]
     for j, axis in enumerate("xyz"):
         cols["position_" + axis] = p[:, j]
-    cols["truth_chatter"] = chatter.astype(float)
     outputs.write_csv(os.path.join(out_dir, "force_accuracy.csv"), cols)
-    plot(out_dir, t, f_true, f_true_inst, f_est, rms, truth_window, chatter)
+    plot(out_dir, t, f_true, f_direct, f_est, rms, truth_window)
     return metrics
 
 
-def plot(out_dir, t, f_true, f_true_inst, f_est, rms, truth_window, chatter):
+def plot(out_dir, t, f_true, f_direct, f_est, rms, truth_window):
     plt = outputs.figure()
     fig, axes = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
     for j, axis in enumerate("xyz"):
         ax = axes[j]
-        ax.plot(t, f_true_inst[:, j], color="0.75", lw=0.6, label="true, 100 Hz samples")
+        ax.plot(t, f_direct[:, j], color="0.75", lw=0.6, label="true, 10 ms period means")
         ax.plot(t, f_true[:, j], "k", lw=1.0, label="true, %.2f s mean" % truth_window)
         ax.plot(t, f_est[:, j], "C%d" % j, lw=0.8, label="estimated")
-        ax.fill_between(t, 0, 1, where=chatter, color="C3", alpha=0.12, lw=0,
-                        transform=ax.get_xaxis_transform(), label="wire chatter (excluded)")
         ax.set_ylabel("F_%s [N]" % axis)
         ax.set_title("RMS error %.3f N" % rms[j], fontsize=9, loc="right")
         ax.grid(True)
