@@ -29,7 +29,9 @@ deps:
 	@bash scripts/install_deps.sh
 
 $(ABS_BUILD)/CMakeCache.txt:
-	@mkdir -p $(ABS_BUILD)
+	@# catkin snapshots the devel environment at configure time and keeps only paths that
+	@# exist then: create them first, or ctest's rostests lack the generated Python messages.
+	@mkdir -p $(ABS_BUILD)/devel/lib/python3/dist-packages
 	env -u ROS_PACKAGE_PATH -u CMAKE_PREFIX_PATH -u ROS_MASTER_URI \
 	  $(if $(wildcard .deps/prefix),CMAKE_PREFIX_PATH=$(abspath .deps/prefix)) \
 	  cmake -S . -B $(ABS_BUILD) -DCMAKE_BUILD_TYPE=Release -DCATKIN_ENABLE_TESTING=ON \
