@@ -6,4 +6,4 @@ hover_yaw: 0.0                    # rad
 analysis_start: 2.0               # s from the cycle start: converged; before the first pull (3 s)
 end_margin: 3.0                   # s after the hand's last keyframe (wire slack again)
 pull_force_threshold: 0.5         # N: |F_true| above this counts as "wire pulling"
-truth_average_window: 0.1         # s, centred mean of the truth samples (see the driver: a taut wire chatters between samples)
+truth_average_window: 0.1         # s, centred mean of the period-mean truth: a wire snapping taut swings it at ~10 Hz, beyond the estimator's ~0.2 s force bandwidth (and a force sensor's)
