@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "passive_force_control/model/parameter_error.h"
+#include "passive_force_control/model/quaternion_utils.h"
 
 namespace passive_force_control::bridge {
 
@@ -101,17 +102,15 @@ StateCheck checkVehicleState(double quaternion_tolerance, pfc_lcm::vehicle_state
       state->sent_time > kMaxStamp) {
     return StateCheck::kBadStamp;  // ros::Time cannot hold it (and would throw)
   }
-  double norm_sq = 0.0;
-  for (double c : state->orientation) {
-    norm_sq += c * c;
+  double* o = state->orientation;  // (w, x, y, z)
+  Eigen::Quaterniond q(o[0], o[1], o[2], o[3]);
+  if (!model::normalizedUnitQuaternion(q, quaternion_tolerance, &q)) {
+    return StateCheck::kNonUnitQuaternion;  // finite here, so only "not unit"
   }
-  const double norm = std::sqrt(norm_sq);
-  if (std::abs(norm - 1.0) > quaternion_tolerance) {
-    return StateCheck::kNonUnitQuaternion;
-  }
-  for (double& c : state->orientation) {
-    c /= norm;
-  }
+  o[0] = q.w();
+  o[1] = q.x();
+  o[2] = q.y();
+  o[3] = q.z();
   return StateCheck::kOk;
 }
 

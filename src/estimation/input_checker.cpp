@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "passive_force_control/model/quaternion_utils.h"
+
 namespace passive_force_control::estimation {
 
 const char* toString(InputVerdict verdict) {
@@ -31,9 +33,10 @@ InputVerdict InputChecker::checkOdometry(OdometryMeasurement& m) const {
       !m.orientation.coeffs().allFinite() || !m.angular_velocity.allFinite()) {
     return InputVerdict::kNonFinite;
   }
-  const double norm = m.orientation.norm();
-  if (std::abs(norm - 1.0) > quaternion_tolerance_) return InputVerdict::kQuaternionNotUnit;
-  m.orientation.coeffs() /= norm;
+  // Finite here, so false means only "not unit"; on success the orientation is normalized.
+  if (!model::normalizedUnitQuaternion(m.orientation, quaternion_tolerance_, &m.orientation)) {
+    return InputVerdict::kQuaternionNotUnit;
+  }
   return InputVerdict::kAccepted;
 }
 

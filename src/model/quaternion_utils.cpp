@@ -40,6 +40,15 @@ Eigen::Quaterniond quaternionFromMrp(const Eigen::Vector3d& p, double a) {
   return Eigen::Quaterniond(qs, qv.x(), qv.y(), qv.z());
 }
 
+bool normalizedUnitQuaternion(const Eigen::Quaterniond& raw, double tolerance,
+                              Eigen::Quaterniond* out) {
+  if (!raw.coeffs().allFinite()) return false;
+  const double n = raw.norm();
+  if (std::abs(n - 1.0) > tolerance) return false;
+  *out = Eigen::Quaterniond(raw.coeffs() / n);
+  return true;
+}
+
 double wrapAngle(double angle) {
   angle = std::remainder(angle, 2.0 * M_PI);
   if (angle <= -M_PI) angle += 2.0 * M_PI;

@@ -51,12 +51,8 @@ Eigen::Vector3d toEigen(const geometry_msgs::Vector3& v) {
 
 // A usable orientation: finite and close to unit norm (then normalized).
 bool toQuaternion(const geometry_msgs::Quaternion& m, Eigen::Quaterniond* q) {
-  const Eigen::Quaterniond raw(m.w, m.x, m.y, m.z);
-  if (!raw.coeffs().allFinite()) return false;
-  const double n = raw.norm();
-  if (std::abs(n - 1.0) > kQuaternionTolerance) return false;
-  *q = Eigen::Quaterniond(raw.coeffs() / n);
-  return true;
+  return model::normalizedUnitQuaternion(Eigen::Quaterniond(m.w, m.x, m.y, m.z),
+                                         kQuaternionTolerance, q);
 }
 }  // namespace
 

@@ -1,5 +1,6 @@
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "passive_force_control/model/quaternion_utils.h"
@@ -78,4 +79,58 @@ TEST(QuaternionUtils, EulerRoundTripAndWrap) {
   EXPECT_NEAR(wrapAngle(3 * M_PI), M_PI, 1e-12);
   EXPECT_NEAR(wrapAngle(-M_PI), M_PI, 1e-12);
   EXPECT_NEAR(wrapAngle(0.5 - 4 * M_PI), 0.5, 1e-12);
+}
+
+TEST(QuaternionUtils, NormalizedUnitQuaternionRejectsNonFinite) {
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  const double inf = std::numeric_limits<double>::infinity();
+  const Eigen::Quaterniond untouched(0.5, 0.5, 0.5, 0.5);
+  for (int i = 0; i < 4; ++i) {
+    for (const double bad : {nan, inf, -inf}) {
+      Eigen::Quaterniond raw(1.0, 0.0, 0.0, 0.0);
+      raw.coeffs()[i] = bad;
+      Eigen::Quaterniond out = untouched;
+      EXPECT_FALSE(normalizedUnitQuaternion(raw, 1e-2, &out)) << "coefficient " << i;
+      EXPECT_EQ(out.coeffs(), untouched.coeffs()) << "a rejected input must not write the output";
+    }
+  }
+}
+
+TEST(QuaternionUtils, NormalizedUnitQuaternionToleranceOnTheNorm) {
+  const double tolerance = 1e-2;
+  const Eigen::Quaterniond unit(
+      Eigen::AngleAxisd(0.7, Eigen::Vector3d(1.0, -2.0, 0.5).normalized()));
+  // Off by more than the tolerance, both ways: rejected, output untouched.
+  for (const double scale : {1.0 + 2.0 * tolerance, 1.0 - 2.0 * tolerance, 0.0, 3.0}) {
+    Eigen::Quaterniond out = Eigen::Quaterniond::Identity();
+    EXPECT_FALSE(
+        normalizedUnitQuaternion(Eigen::Quaterniond(scale * unit.coeffs()), tolerance, &out))
+        << "scale " << scale;
+    EXPECT_EQ(out.coeffs(), Eigen::Quaterniond::Identity().coeffs());
+  }
+  // Off by less than the tolerance: accepted and normalized to the same rotation.
+  for (const double scale : {1.0 + 0.5 * tolerance, 1.0 - 0.5 * tolerance}) {
+    Eigen::Quaterniond out;
+    ASSERT_TRUE(
+        normalizedUnitQuaternion(Eigen::Quaterniond(scale * unit.coeffs()), tolerance, &out))
+        << "scale " << scale;
+    EXPECT_NEAR(out.norm(), 1.0, 1e-15);
+    EXPECT_LT((out.coeffs() - unit.coeffs()).norm(), 1e-14);
+  }
+  // A tighter tolerance rejects what a looser one accepts.
+  Eigen::Quaterniond out;
+  EXPECT_FALSE(normalizedUnitQuaternion(Eigen::Quaterniond(1.005 * unit.coeffs()), 1e-3, &out));
+}
+
+TEST(QuaternionUtils, NormalizedUnitQuaternionExactlyUnitAndAliasing) {
+  Eigen::Quaterniond out;
+  ASSERT_TRUE(normalizedUnitQuaternion(Eigen::Quaterniond::Identity(), 0.0, &out));
+  EXPECT_EQ(out.coeffs(), Eigen::Quaterniond::Identity().coeffs());
+  ASSERT_TRUE(normalizedUnitQuaternion(Eigen::Quaterniond(0.0, 0.0, -1.0, 0.0), 1e-2, &out));
+  EXPECT_EQ(out.coeffs(), Eigen::Quaterniond(0.0, 0.0, -1.0, 0.0).coeffs());
+  // In place, as the estimator's input checker uses it.
+  Eigen::Quaterniond q(1.004, 0.0, 0.0, 0.0);
+  ASSERT_TRUE(normalizedUnitQuaternion(q, 1e-2, &q));
+  EXPECT_DOUBLE_EQ(q.w(), 1.0);
+  EXPECT_EQ(q.vec(), Eigen::Vector3d::Zero());
 }

@@ -29,6 +29,12 @@ double yawFromQuaternion(const Eigen::Quaterniond& q);
 Eigen::Vector3d rollPitchYawFromQuaternion(const Eigen::Quaterniond& q);
 Eigen::Quaterniond quaternionFromRollPitchYaw(double roll, double pitch, double yaw);
 
+/// A usable orientation from untrusted input: false when a coefficient is NaN/Inf or
+/// | |raw| - 1 | > tolerance (rejected, never silently "fixed"); otherwise `*out` is `raw`
+/// normalized (rounding removed). `out` may alias `raw`.
+bool normalizedUnitQuaternion(const Eigen::Quaterniond& raw, double tolerance,
+                              Eigen::Quaterniond* out);
+
 /// Wraps an angle to (-pi, pi].
 double wrapAngle(double angle);
 
