@@ -26,6 +26,7 @@
 #include <vector>
 
 #include "passive_force_control/bridge/lcm_world_server.h"
+#include "passive_force_control/bridge/world_lcm_messages.h"
 #include "passive_force_control/model/parameter_error.h"
 #include "passive_force_control/model/parameter_reader.h"
 #include "passive_force_control/sim/mujoco_world.h"
@@ -325,27 +326,9 @@ class MujocoWorldNodelet : public nodelet::Nodelet {
   void publishVehicles() {
     const int64_t k = static_cast<int64_t>(world_->step());
     for (int i = 0; i < world_->vehicleCount(); ++i) {
-      const sim::StateEstimate& e = world_->stateEstimate(i);
-      pfc_lcm::vehicle_state_t s{};
-      s.step = k;
-      // A latency-delayed estimate before t = 0 does not exist on a ROS clock: clamp at 0.
-      s.stamp = std::max(0.0, e.stamp);
-      s.sent_time = world_->time();
-      for (int a = 0; a < 3; ++a) {
-        s.position[a] = e.position[a];
-        s.velocity[a] = e.velocity[a];
-        s.angular_velocity[a] = e.angular_velocity[a];
-      }
-      s.orientation[0] = e.orientation.w();
-      s.orientation[1] = e.orientation.x();
-      s.orientation[2] = e.orientation.y();
-      s.orientation[3] = e.orientation.z();
-      server_->publishState(i, s);
-
-      const sim::RotorSpeedMeasurement& n = world_->measuredRotorSpeeds(i);
-      rotor_msg_.step = k;
-      rotor_msg_.stamp = std::max(0.0, n.stamp);
-      rotor_msg_.speeds.assign(n.speeds.data(), n.speeds.data() + n.speeds.size());
+      server_->publishState(
+          i, bridge::vehicleStateMessage(k, world_->time(), world_->stateEstimate(i)));
+      bridge::fillRotorSpeedsMessage(k, world_->measuredRotorSpeeds(i), &rotor_msg_);
       server_->publishRotorSpeeds(i, rotor_msg_);
     }
   }

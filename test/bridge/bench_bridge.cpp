@@ -17,6 +17,7 @@
 #include "passive_force_control/bridge/lcm_decode.h"
 #include "passive_force_control/bridge/lcm_vehicle_link.h"
 #include "passive_force_control/bridge/lcm_world_server.h"
+#include "passive_force_control/bridge/world_lcm_messages.h"
 #include "passive_force_control/sim/mujoco_world.h"
 
 namespace bridge = passive_force_control::bridge;
@@ -149,25 +150,8 @@ static void BM_WorldLockstep(benchmark::State& state) {
     const int64_t k = static_cast<int64_t>(world.step());
     server.openStep(k);
     for (int i = 0; i < world.vehicleCount(); ++i) {
-      const sim::StateEstimate& e = world.stateEstimate(i);
-      pfc_lcm::vehicle_state_t s{};
-      s.step = k;
-      s.stamp = std::max(0.0, e.stamp);
-      s.sent_time = world.time();
-      for (int a = 0; a < 3; ++a) {
-        s.position[a] = e.position[a];
-        s.velocity[a] = e.velocity[a];
-        s.angular_velocity[a] = e.angular_velocity[a];
-      }
-      s.orientation[0] = e.orientation.w();
-      s.orientation[1] = e.orientation.x();
-      s.orientation[2] = e.orientation.y();
-      s.orientation[3] = e.orientation.z();
-      server.publishState(i, s);
-      const sim::RotorSpeedMeasurement& n = world.measuredRotorSpeeds(i);
-      r.step = k;
-      r.stamp = std::max(0.0, n.stamp);
-      r.speeds.assign(n.speeds.data(), n.speeds.data() + n.speeds.size());
+      server.publishState(i, bridge::vehicleStateMessage(k, world.time(), world.stateEstimate(i)));
+      bridge::fillRotorSpeedsMessage(k, world.measuredRotorSpeeds(i), &r);
       server.publishRotorSpeeds(i, r);
     }
     timeouts += server.waitForAllCommands(2.0).complete ? 0 : 1;

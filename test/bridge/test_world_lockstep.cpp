@@ -16,6 +16,7 @@
 #include "lcm_test_util.h"
 #include "passive_force_control/bridge/lcm_vehicle_link.h"
 #include "passive_force_control/bridge/lcm_world_server.h"
+#include "passive_force_control/bridge/world_lcm_messages.h"
 #include "passive_force_control/sim/mujoco_world.h"
 
 namespace bridge = passive_force_control::bridge;
@@ -80,21 +81,7 @@ std::vector<double> fly(std::uint64_t seed, int steps) {
   for (int step = 0; step < steps; ++step) {
     const int64_t k = static_cast<int64_t>(world.step());
     server.openStep(k);
-    const sim::StateEstimate& e = world.stateEstimate(0);
-    pfc_lcm::vehicle_state_t s{};
-    s.step = k;
-    s.stamp = std::max(0.0, e.stamp);
-    s.sent_time = world.time();
-    for (int a = 0; a < 3; ++a) {
-      s.position[a] = e.position[a];
-      s.velocity[a] = e.velocity[a];
-      s.angular_velocity[a] = e.angular_velocity[a];
-    }
-    s.orientation[0] = e.orientation.w();
-    s.orientation[1] = e.orientation.x();
-    s.orientation[2] = e.orientation.y();
-    s.orientation[3] = e.orientation.z();
-    server.publishState(0, s);
+    server.publishState(0, bridge::vehicleStateMessage(k, world.time(), world.stateEstimate(0)));
     const bridge::LockstepResult r = server.waitForAllCommands(5.0);
     EXPECT_TRUE(r.complete) << "step " << k;
     if (const auto c = server.takeCommand(0)) {
