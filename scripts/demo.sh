@@ -14,7 +14,7 @@ for scenario in transport leash hover; do
   if [ -f "${root}/launch/sim_${scenario}.launch" ]; then
     echo "[demo] running scenario '${scenario}' (seed ${seed}) headless, lockstep; output in ${out}"
     rm -f "${out}/metrics.json"
-    roslaunch --wait -p "${PFC_DEMO_PORT:-11411}" passive_force_control "sim_${scenario}.launch" \
+    roslaunch -p "${PFC_DEMO_PORT:-11411}" passive_force_control "sim_${scenario}.launch" \
       out_dir:="${out}" seed:="${seed}" rviz:=false
     if [ ! -f "${out}/metrics.json" ]; then
       echo "[demo] FAILED: the scenario wrote no ${out}/metrics.json" >&2
@@ -22,6 +22,19 @@ for scenario in transport leash hover; do
     fi
     echo "[demo] scenario '${scenario}' finished. Metrics (${out}/metrics.json):"
     python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); [print(f"  {k:32s} {v:.4g}" if isinstance(v,(int,float)) else f"  {k:32s} {v}") for k,v in sorted(d.items())]' "${out}/metrics.json"
+    if [ "${scenario}" = transport ]; then
+      python3 - "${out}/metrics.json" <<'PY'
+import json, sys
+m = json.load(open(sys.argv[1]))
+done = "COMPLETED" if m["completed"] == 1 else "NOT completed"
+print("[demo] transport %s: the slave followed the master through the tube alone (no link);"
+      % done)
+print("[demo]   payload %.2f m from its goal, path RMS %.2f m; slave altitude loss %.3f m vs "
+      "F_z/k_z = %.3f m predicted; force estimate RMS error %.2f N"
+      % (m["payload_goal_error_m"], m["payload_path_rms_m"], m["slave_altitude_loss_m"],
+         m["predicted_altitude_loss_m"], m["slave_force_rms_error_N"]))
+PY
+    fi
     echo "[demo] plots and time series:"
     ls -1 "${out}"/*.png "${out}"/*.csv 2>/dev/null | sed 's/^/  /'
     [ "${scenario}" = transport ] || echo "[demo] note: the two-vehicle transport scenario does not exist yet; this was '${scenario}'."
