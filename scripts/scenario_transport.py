@@ -73,14 +73,12 @@ class Schedule:
                                      "speed": float(seg.get("speed", 0.25)),
                                      "hold": float(seg.get("hold", 0.0))})
             self.profiles[name] = WaypointProfile(list(start) + [0.0], segments, start_time=t0)
-        m = self.profiles[master]
         self.lift_start = t0 + settle
         self.lift_end = self.lift_start + (alt - starts[master][2]) / lift_speed
         self.carry_window = (self.lift_end + 0.5 * hold, self.lift_end + hold)
         self.path_start = self.lift_end + hold
+        # A slave's profile ends after its lift hold and then holds there until the master ends.
         self.end = max(p.end_time for p in self.profiles.values())
-        # Holding slaves end with the last lift hold: keep them at altitude until the master ends.
-        self.master_end = m.end_time
 
 
 def wait_for_start_positions(names, timeout=60.0):
