@@ -115,6 +115,10 @@ endforeach()
 # Short libFuzzer run of test/fuzz in ctest (clang-14 only); make fuzz / make sanitize run more.
 include(${PROJECT_SOURCE_DIR}/cmake/fuzz.cmake)
 
+# rviz: the per-vehicle markers nodelet and its marker builder (always built: the vehicle stack
+# loads it when markers:=true).
+include(${PROJECT_SOURCE_DIR}/cmake/visualization.cmake)
+
 # Onboard-stack benchmark, probe nodelet and replay tool: after the components,
 # whose targets it uses.
 include(${PROJECT_SOURCE_DIR}/cmake/perf.cmake)

@@ -13,7 +13,7 @@ CCACHE := $(shell command -v ccache 2>/dev/null)
 ABS_BUILD := $(abspath $(BUILD_DIR))
 DEPS_STAMP := $(ABS_BUILD)/.deps-ok
 
-.PHONY: all deps build test bench demo lint format rviz clean help sweep sanitize tsan fuzz
+.PHONY: all deps build test bench demo lint format rviz screenshots clean help sweep sanitize tsan fuzz
 
 all: build
 
@@ -23,7 +23,8 @@ help:
 	@echo "make deps    install the Debian packages (and extras) the package needs"
 	@echo "make build   build into $(BUILD_DIR)/ (devel space: $(BUILD_DIR)/devel)"
 	@echo "make bench   run the Google Benchmarks, JSON into $(OUT_DIR)/bench/"
-	@echo "make rviz    watch the transport scenario live in rviz"
+	@echo "make rviz [SCENARIO=transport|leash|wall_collision|force_accuracy|landing|hover|transport_n]  watch it live in rviz"
+	@echo "make screenshots  rviz under Xvfb: docs/img/rviz_{transport,wall_collision,leash}.png"
 	@echo "make lint    catkin_lint and clang-format check"
 	@echo "make sweep GRID=config/sweeps/smoke.yaml [SWEEP_ARGS=--resume]   parameter sweep into $(OUT_DIR)/sweep/<grid>"
 	@echo "make sanitize  ASan+UBSan build in build-sanitize/: every gtest and one scenario"
@@ -71,6 +72,9 @@ sweep: build
 
 rviz: build
 	@PFC_BUILD_DIR=$(ABS_BUILD) bash scripts/rviz.sh
+
+screenshots: build
+	@PFC_BUILD_DIR=$(ABS_BUILD) bash scripts/rviz_screenshot.sh
 
 lint:
 	@# catkin_lint wants the directory named like the package; link it from outside the tree

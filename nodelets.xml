@@ -40,3 +40,9 @@
     <description>Benchmark stand-in for the autopilot driver: CPU share and odometry-to-command latency in the manager.</description>
   </class>
 </library>
+<library path="lib/libpfc_vehicle_markers_nodelet">
+  <class name="passive_force_control/VehicleMarkers"
+         type="passive_force_control::VehicleMarkersNodelet" base_class_type="nodelet::Nodelet">
+    <description>rviz MarkerArray of one vehicle: estimated and true force arrows, yaw torque, FSM state, admittance reference, MPC prediction.</description>
+  </class>
+</library>

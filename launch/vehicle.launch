@@ -9,6 +9,7 @@
   <arg name="with_estimator" default="true"/>
   <arg name="with_admittance" default="true"/>
   <arg name="with_mpc" default="true"/>
+  <arg name="markers" default="true" doc="VehicleMarkers nodelet: rviz markers on `markers` (idle without a listener)"/>
   <arg name="admittance_config" default="$(find passive_force_control)/config/admittance_$(arg role).yaml"/>
   <arg name="estimator_config" default="$(find passive_force_control)/config/force_estimator.yaml"/>
   <arg name="mpc_config" default="$(find passive_force_control)/config/linear_mpc.yaml"/>
@@ -57,6 +58,10 @@
       <arg name="vehicle_config" value="$(arg vehicle_config)"/>
       <arg name="mpc_config" value="$(arg mpc_config)"/>
       <arg name="disturbance_source" value="$(arg mpc_disturbance_source)"/>
+    </include>
+    <include if="$(arg markers)" file="$(find passive_force_control)/launch/include/vehicle_markers.launch.xml">
+      <arg name="manager" value="$(arg manager)"/>
+      <arg name="mav_name" value="$(arg mav_name)"/>
     </include>
   </group>
 </launch>

@@ -28,7 +28,7 @@
   <arg name="end_time" default="0" doc="s of sim time after which the world stops; 0 = never"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
   <arg name="rviz" default="false"/>
-  <arg name="rviz_config" default="$(find passive_force_control)/rviz/transport.rviz"/>
+  <arg name="rviz_config" default="$(find passive_force_control)/rviz/pfc.rviz"/>
   <arg name="manager" default="world_manager"/>
   <arg name="record_bag" default="" doc="path of the world's bag (FlightRecorder in the world's manager, world preset); empty = off"/>
   <arg name="record_topics" default="" doc="'TOPIC:PKG/MSG ...' replacing the world preset's list (add the vehicles' ground truth)"/>

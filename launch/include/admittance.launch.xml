@@ -1,6 +1,6 @@
 <!-- AdmittanceController (paper V) in a vehicle's nodelet manager. Topics are relative to the
      vehicle namespace: external_wrench, desired_pose, desired_trajectory, odometry -> reference,
-     status, virtual_spring_marker. Services ~engage, ~disengage, ~recalibrate, ~reset
+     status. Services ~engage, ~disengage, ~recalibrate, ~reset
      (std_srvs/Trigger) under admittance_controller/. -->
 <launch>
   <arg name="manager"/>

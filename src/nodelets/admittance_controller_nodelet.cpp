@@ -1,6 +1,6 @@
 // AdmittanceController: thin ROS wrapper of admittance::AdmittanceRunner (paper V).
 // external_wrench + desired_pose | desired_trajectory + odometry -> reference (one per wrench
-// sample), status, virtual_spring_marker, diagnostics; services ~engage, ~disengage,
+// sample), status, diagnostics (rviz markers: VehicleMarkers); services ~engage, ~disengage,
 // ~recalibrate, ~reset. The logic is in the core; this file converts, publishes, logs, diagnoses.
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/WrenchStamped.h>
@@ -10,7 +10,6 @@
 #include <std_srvs/Trigger.h>
 #include <tf2_eigen/tf2_eigen.h>
 #include <trajectory_msgs/MultiDOFJointTrajectory.h>
-#include <visualization_msgs/Marker.h>
 
 #include <array>
 #include <boost/make_shared.hpp>
@@ -32,9 +31,6 @@ namespace passive_force_control {
 
 namespace {
 constexpr double kThrottle = 2.0;  // s between repeats of one kind of log line
-// Marker colour (r, g, b) by FSM state: idle grey, calibrating yellow, engaged green, collision red
-constexpr float kStateColours[4][3] = {
-    {0.6F, 0.6F, 0.6F}, {0.9F, 0.8F, 0.0F}, {0.0F, 0.8F, 0.0F}, {1.0F, 0.0F, 0.0F}};
 static_assert(static_cast<int>(admittance::AdmittanceLogSeverity::kWarning) ==
                   diagnostic_msgs::DiagnosticStatus::WARN,
               "the core's severities are the diagnostics levels");
@@ -53,7 +49,6 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);  // the diagnostics timer may fire before the end
     last_logged_.fill(-1e9);
     mav_ = support::resolveMavName(nh, pnh);
-    marker_ns_ = mav_ + "/virtual_spring";
     world_frame_ = support::resolveWorldFrame(pnh);
     diagnostics_ = std::make_unique<support::ComponentDiagnostics>(
         nh, pnh, getName(), mav_, "admittance controller " + mav_,
@@ -78,7 +73,6 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
 
     reference_pub_ = nh.advertise<geometry_msgs::PoseStamped>("reference", 10);
     status_pub_ = nh.advertise<AdmittanceStatus>("status", 10);
-    marker_pub_ = nh.advertise<visualization_msgs::Marker>("virtual_spring_marker", 2);
     const auto hints = ros::TransportHints().tcpNoDelay();
     using Self = AdmittanceControllerNodelet;
     subs_.push_back(nh.subscribe("external_wrench", 10, &Self::onWrench, this, hints));
@@ -162,7 +156,6 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
     const admittance::AdmittanceTickOutcome out = runner_->tick(now.toSec());
     log(out.log);
     if (out.publish) publish(now, out.reference);
-    if (out.marker_due && marker_pub_.getNumSubscribers() > 0) publishMarker(now);
   }
 
   void publish(const ros::Time& stamp, const admittance::AdmittancePose& reference) {
@@ -206,27 +199,6 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
     s->rejected_odometry = n.rejected_odometry;
     s->stale_events = n.stale_events;
     status_pub_.publish(AdmittanceStatus::ConstPtr(s));
-  }
-
-  // The virtual spring of eq. 25, coloured by the FSM state.
-  void publishMarker(const ros::Time& stamp) {
-    admittance::AdmittanceSpringPolyline spring;
-    if (!runner_->springAt(stamp.toSec(), &spring)) return;
-    auto m = boost::make_shared<visualization_msgs::Marker>();
-    m->header.stamp = stamp;
-    m->header.frame_id = world_frame_;
-    m->ns = marker_ns_;
-    m->type = visualization_msgs::Marker::LINE_STRIP;
-    m->action = visualization_msgs::Marker::ADD;
-    m->pose.orientation.w = 1.0;
-    m->scale.x = 0.01;
-    m->color.a = 1.0;
-    const auto& rgb = kStateColours[static_cast<int>(runner_->controller().fsm().state())];
-    m->color.r = rgb[0];
-    m->color.g = rgb[1];
-    m->color.b = rgb[2];
-    for (const Eigen::Vector3d& p : spring) m->points.push_back(tf2::toMsg(p));
-    marker_pub_.publish(visualization_msgs::Marker::ConstPtr(m));
   }
 
   // The core's log lines; the repeating kinds at most once per kThrottle each.
@@ -290,10 +262,9 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
   std::unique_ptr<admittance::AdmittanceRunner> runner_;
   std::string world_frame_;
   std::string mav_;
-  std::string marker_ns_;  // mav_ + "/virtual_spring", built once
   std::array<double, static_cast<int>(admittance::AdmittanceLogKind::kCount)> last_logged_{};
 
-  ros::Publisher reference_pub_, status_pub_, marker_pub_;
+  ros::Publisher reference_pub_, status_pub_;
   std::vector<ros::Subscriber> subs_;
   std::vector<ros::ServiceServer> services_;
   ros::Timer watchdog_;

@@ -1,14 +1,14 @@
 // ForceEstimator: thin ROS wrapper of estimation::UsqueForceEstimator (paper IV) and its
 // EstimatorMonitor. odometry + rotor_speeds -> external_wrench (world force, torque.z about z_B),
-// external_wrench_covariance, estimated_odometry, external_wrench_marker, force_estimator_status,
-// diagnostics. Converts, publishes ConstPtrs (zero-copy in one manager), logs and reports.
+// external_wrench_covariance, estimated_odometry, force_estimator_status, diagnostics (its rviz
+// markers: VehicleMarkers). Converts, publishes ConstPtrs (zero-copy in one manager), logs,
+// reports.
 #include <geometry_msgs/WrenchStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <std_msgs/UInt64.h>
 #include <tf2_eigen/tf2_eigen.h>
-#include <visualization_msgs/Marker.h>
 
 #include <boost/make_shared.hpp>
 #include <cstdint>
@@ -52,7 +52,6 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     mav_ = nodelet_support::resolveMavName(nh, pnh);
     world_frame_ = nodelet_support::resolveWorldFrame(pnh);
     pnh.param<std::string>("body_frame", body_frame_, mav_ + "/base_link");
-    marker_ns_ = mav_ + "/external_force";  // once, not per marker
     std::string error, describe, vehicle_config;
     try {
       if (!pnh.hasParam("config_files") && !pnh.hasParam("config_file")) {
@@ -66,7 +65,6 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
       describe = config.describe();
       const auto params = estimation::ForceEstimatorParameters::fromYaml(config.reader());
       settings_ = estimation::EstimatorOutputSettings::fromYaml(config.reader());
-      pnh.getParam("marker_scale", settings_.marker_scale);
       pnh.getParam("publish_invalid_wrench", settings_.publish_invalid_wrench);
       pnh.getParam("publish_debug_addresses", publish_debug_addresses_);
       settings_.validate("~");
@@ -89,7 +87,6 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     wrench_pub_ = nh.advertise<geometry_msgs::WrenchStamped>("external_wrench", 10);
     covariance_pub_ = nh.advertise<WrenchCovarianceStamped>("external_wrench_covariance", 10);
     odometry_pub_ = nh.advertise<nav_msgs::Odometry>("estimated_odometry", 10);
-    marker_pub_ = nh.advertise<visualization_msgs::Marker>("external_wrench_marker", 2);
     status_pub_ = nh.advertise<ForceEstimatorStatus>("force_estimator_status", 10);
     if (publish_debug_addresses_) {
       address_pub_ = pnh.advertise<std_msgs::UInt64>("debug/external_wrench_address", 100);
@@ -99,12 +96,11 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     rotor_sub_ =
         nh.subscribe("rotor_speeds", 100, &ForceEstimatorNodelet::onRotorSpeeds, this, hints);
     odometry_sub_ = nh.subscribe("odometry", 100, &ForceEstimatorNodelet::onOdometry, this, hints);
-    NODELET_INFO("ForceEstimator %s: %s (vehicle %s), force model %s, marker %.3f m/N",
-                 mav_.c_str(), describe.c_str(), vehicle_config.c_str(),
+    NODELET_INFO("ForceEstimator %s: %s (vehicle %s), force model %s", mav_.c_str(),
+                 describe.c_str(), vehicle_config.c_str(),
                  estimator_->parameters().force_model == estimation::ForceModel::kRandomWalk
                      ? "random walk (eq. 12)"
-                     : "exponential decay (eq. 13)",
-                 settings_.marker_scale);
+                     : "exponential decay (eq. 13)");
   }
 
   void onRotorSpeeds(const RotorSpeeds::ConstPtr& msg) {
@@ -191,7 +187,6 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     // subscriber is counted too): on the vehicle nobody listens and they cost nothing.
     if (covariance_pub_.getNumSubscribers() > 0) publishCovariance(stamp);
     if (odometry_pub_.getNumSubscribers() > 0) publishOdometry(s, stamp);
-    if (marker_pub_.getNumSubscribers() > 0) publishMarker(s, w, valid, stamp);
     if (status_pub_.getNumSubscribers() > 0) {
       status_pub_.publish(ForceEstimatorStatus::ConstPtr(makeStatus(stamp)));
     }
@@ -217,26 +212,6 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     Eigen::Map<decltype(pose_cov)>(odometry->pose.covariance.data()) = pose_cov;
     Eigen::Map<decltype(twist_cov)>(odometry->twist.covariance.data()) = twist_cov;
     odometry_pub_.publish(nav_msgs::Odometry::ConstPtr(odometry));
-  }
-
-  void publishMarker(const model::RigidBodyState& s, const model::ExternalWrench& w, bool valid,
-                     const ros::Time& stamp) {
-    auto marker = boost::make_shared<visualization_msgs::Marker>();
-    marker->header.stamp = stamp;
-    marker->header.frame_id = world_frame_;
-    marker->ns = marker_ns_;
-    marker->type = visualization_msgs::Marker::ARROW;
-    marker->action = visualization_msgs::Marker::ADD;
-    marker->pose.orientation.w = 1.0;
-    const Eigen::Vector3d tip = s.position + settings_.marker_scale * w.force;
-    marker->points = {tf2::toMsg(s.position), tf2::toMsg(tip)};
-    tf2::toMsg(Eigen::Vector3d(0.02, 0.05, 0.05), marker->scale);  // shaft, head diameter, head
-    marker->color.a = 1.0;
-    marker->color.r = valid ? 0.1f : 1.0f;
-    marker->color.g = valid ? 0.8f : 0.2f;
-    marker->color.b = 0.1f;
-    marker->lifetime = ros::Duration(0.5);
-    marker_pub_.publish(visualization_msgs::Marker::ConstPtr(marker));
   }
 
   void publishWrench(const model::ExternalWrench& w, const ros::Time& stamp) {
@@ -298,11 +273,10 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
   std::unique_ptr<estimation::EstimatorMonitor> monitor_;
   std::unique_ptr<nodelet_support::ComponentDiagnostics> diagnostics_;
   estimation::EstimatorOutputSettings settings_;
-  std::string mav_, world_frame_, body_frame_, marker_ns_;
+  std::string mav_, world_frame_, body_frame_;
   bool publish_debug_addresses_ = false;
   std::deque<geometry_msgs::WrenchStamped::ConstPtr> debug_keep_alive_;
-  ros::Publisher wrench_pub_, covariance_pub_, odometry_pub_, marker_pub_, status_pub_,
-      address_pub_;
+  ros::Publisher wrench_pub_, covariance_pub_, odometry_pub_, status_pub_, address_pub_;
   ros::Subscriber rotor_sub_, odometry_sub_;
 };
 

@@ -1,0 +1,16 @@
+<!-- VehicleMarkers (rviz) in a vehicle's nodelet manager: `markers` (MarkerArray) from the
+     vehicle's odometry, external_wrench, force_estimator_status, status, reference,
+     predicted_trajectory and /ground_truth/<mav>/external_wrench, in-process. Subscribes to them
+     only while someone listens on `markers`; costs nothing otherwise. -->
+<launch>
+  <arg name="manager"/>
+  <arg name="mav_name"/>
+  <arg name="force_scale" default="0.1" doc="m of arrow per N"/>
+  <arg name="show_covariance" default="false" doc="ellipsoid of the force covariance at the arrow tip"/>
+  <node pkg="nodelet" type="nodelet" name="vehicle_markers"
+        args="load passive_force_control/VehicleMarkers $(arg manager)" output="screen">
+    <param name="mav_name" value="$(arg mav_name)"/>
+    <param name="force_scale" value="$(arg force_scale)"/>
+    <param name="show_covariance" value="$(arg show_covariance)"/>
+  </node>
+</launch>
