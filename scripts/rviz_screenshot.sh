@@ -14,16 +14,19 @@ mkdir -p "${img_dir}" "${out_root}"
 scenarios=("$@")
 [ ${#scenarios[@]} -gt 0 ] || scenarios=(transport wall_collision leash)
 
-# When to take the picture: sim time in s, or "collision" (the FSM entered COLLISION) + delay.
+# When to take the picture: "time T" (sim s), "collision D" (D s after the FSM entered COLLISION),
+# "tension N" (a wire first pulls N newtons; at sim time 40 s at the latest).
+# The third word is the pacing (real-time factor): the impact lasts 0.1 s, so the wall run is
+# slowed down to let rviz draw the markers of that moment.
 moment() {
   case "$1" in
-    transport) echo "time 24" ;;
-    wall_collision) echo "collision 0.15" ;;
-    leash) echo "time 14.2" ;;
-    force_accuracy) echo "time 12" ;;
-    landing) echo "time 10" ;;
-    transport_n) echo "time 6" ;;
-    *) echo "time 10" ;;
+    transport) echo "time 24 ${RTF:-1}" ;;
+    wall_collision) echo "collision 0.0 ${RTF:-0.1}" ;;
+    leash) echo "tension 1.5 ${RTF:-1}" ;;
+    force_accuracy) echo "time 12 ${RTF:-1}" ;;
+    landing) echo "time 10 ${RTF:-1}" ;;
+    transport_n) echo "time 6 ${RTF:-1}" ;;
+    *) echo "time 10 ${RTF:-1}" ;;
   esac
 }
 
@@ -43,9 +46,9 @@ for scenario in "${scenarios[@]}"; do
   config="${out_dir}/pfc_${scenario}.rviz"
   launch_file="$(/usr/bin/python3 "${root}/scripts/make_rviz_config.py" --scenario "${scenario}" \
     -o "${config}" --launch-dir "${out_dir}")"
-  read -r kind value <<<"$(moment "${scenario}")"
+  read -r kind value pace <<<"$(moment "${scenario}")"
   echo "[screenshot] ${scenario}: waiting for ${kind} ${value} (logs in ${out_dir})"
-  roslaunch -p "${port}" "${launch_file}" rviz:=false real_time_factor:="${RTF:-1}" \
+  roslaunch -p "${port}" "${launch_file}" rviz:=false real_time_factor:="${pace}" \
     out_dir:="${out_dir}" seed:="${SEED:-1}" >"${out_dir}/roslaunch.log" 2>&1 &
   launch_pid=$!
   rviz -d "${config}" >"${out_dir}/rviz.log" 2>&1 &
@@ -58,8 +61,12 @@ from rosgraph_msgs.msg import Clock
 kind, value = sys.argv[1], float(sys.argv[2])
 rospy.init_node("screenshot_wait", anonymous=True, disable_signals=True)
 deadline = time.time() + 600.0  # wall s: a scenario that never gets there fails the shot
-state = {"t": 0.0, "hit": None}
+state = {"t": 0.0, "hit": None, "tension": 0.0}
 rospy.Subscriber("/clock", Clock, lambda m: state.__setitem__("t", m.clock.to_sec()))
+if kind == "tension":
+    from std_msgs.msg import Float64MultiArray
+    rospy.Subscriber("/ground_truth/wire_tensions", Float64MultiArray,
+                     lambda m: state.__setitem__("tension", max(m.data) if m.data else 0.0))
 if kind == "collision":
     from passive_force_control.msg import AdmittanceStatus
     def on_status(m):
@@ -71,10 +78,12 @@ while time.time() < deadline:
         break
     if kind == "collision" and state["hit"] is not None and state["t"] >= state["hit"] + value:
         break
+    if kind == "tension" and (state["tension"] >= value or state["t"] >= 40.0):
+        break
     time.sleep(0.02)
 else:
     sys.exit("timed out at sim time %.2f" % state["t"])
-time.sleep(0.3)  # rviz draws the latest markers (10 Hz vehicle, 20 Hz world)
+time.sleep(0.4)  # rviz draws the latest markers (10 Hz vehicle, 20 Hz world)
 print("[screenshot] sim time %.2f" % state["t"])
 EOF
   then

@@ -70,9 +70,9 @@ class Builder {
     visualization_msgs::Marker& m = add(kind, visualization_msgs::Marker::ARROW, stamp);
     m.points = {tf2::toMsg(origin), tf2::toMsg(Eigen::Vector3d(origin + arrow))};
     // Shaft and head diameter, head length: thick enough to be seen from 8 m away.
-    m.scale.x = 0.035;
-    m.scale.y = 0.08;
-    m.scale.z = 0.1;
+    m.scale.x = 0.04;
+    m.scale.y = 0.09;
+    m.scale.z = 0.08;
     setColour(c, &m);
   }
 
@@ -284,7 +284,7 @@ void buildVehicleMarkers(const VehicleMarkerInputs& in, const VehicleMarkerSetti
             VehicleMarkerKind::kSpring, visualization_msgs::Marker::LINE_LIST, ref->header.stamp);
         spring.points = {tf2::toMsg(desired), tf2::toMsg(r)};
         spring.scale.x = 0.015;
-        setColour(c, &spring);
+        setColour({c.r, c.g, c.b, 0.5F}, &spring);
       }
     }
   }

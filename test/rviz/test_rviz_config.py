@@ -21,6 +21,11 @@ def rviz_classes():
     return {c.get("name") for c in ET.parse(RVIZ_PLUGINS).getroot().iter("class")}
 
 
+# rviz/pfc.rviz (world.launch rviz:=true, any scenario): a fixed camera over the transport.
+PFC_RVIZ_ARGS = ["--scenario", "transport", "--target-frame", "", "--focal", "-1.2", "0.4", "1.2",
+                 "--distance", "7"]
+
+
 def read(path):
     with open(path) as f:
         return f.read()
@@ -43,6 +48,8 @@ class RvizConfigTest(unittest.TestCase):
         view = cfg["Visualization Manager"]["Views"]["Current"]
         self.assertEqual(view["Class"], "rviz/Orbit")
         self.assertGreater(view["Distance"], 1.0)
+        target = view["Target Frame"]
+        self.assertTrue(target == "<Fixed Frame>" or target.split("/")[0] in mavs, target)
         self.assertEqual(cfg["Visualization Manager"]["Global Options"]["Fixed Frame"], "world")
 
     def test_committed_config_is_the_generated_transport_one(self):
@@ -50,7 +57,7 @@ class RvizConfigTest(unittest.TestCase):
         self.check(path, ["firefly1", "firefly2"])
         with tempfile.TemporaryDirectory() as d:
             out = os.path.join(d, "pfc.rviz")
-            subprocess.check_call([sys.executable, SCRIPT, "--scenario", "transport", "-o", out])
+            subprocess.check_call([sys.executable, SCRIPT] + PFC_RVIZ_ARGS + ["-o", out])
             self.assertEqual(read(out), read(path), "regenerate rviz/pfc.rviz")
 
     def test_every_scenario_and_any_vehicle_count(self):
@@ -74,7 +81,7 @@ class RvizConfigTest(unittest.TestCase):
         with tempfile.TemporaryDirectory() as d:
             out = os.path.join(d, "x.rviz")
             for args in (["--mav", "fire fly"], ["--mav", "a/b"], ["--distance", "-1"],
-                         ["--scenario", "nope"]):
+                         ["--scenario", "nope"], ["--mav", "a", "--target-frame", "b/base_link"]):
                 r = subprocess.run([sys.executable, SCRIPT, "-o", out] + args,
                                    stdout=subprocess.DEVNULL, stderr=subprocess.DEVNULL)
                 self.assertNotEqual(r.returncode, 0, args)
