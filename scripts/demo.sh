@@ -20,23 +20,40 @@ for scenario in transport leash hover; do
       echo "[demo] FAILED: the scenario wrote no ${out}/metrics.json" >&2
       exit 1
     fi
-    echo "[demo] scenario '${scenario}' finished. Metrics (${out}/metrics.json):"
-    python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); [print(f"  {k:32s} {v:.4g}" if isinstance(v,(int,float)) else f"  {k:32s} {v}") for k,v in sorted(d.items())]' "${out}/metrics.json"
+    echo "[demo] scenario '${scenario}' finished; every metric in ${out}/metrics.json"
+    [ "${scenario}" = transport ] || python3 -c 'import json,sys; d=json.load(open(sys.argv[1])); [print(f"  {k:32s} {v:.4g}" if isinstance(v,(int,float)) else f"  {k:32s} {v}") for k,v in sorted(d.items())]' "${out}/metrics.json"
     if [ "${scenario}" = transport ]; then
       python3 - "${out}/metrics.json" <<'PY'
 import json, sys
 m = json.load(open(sys.argv[1]))
-done = "COMPLETED" if m["completed"] == 1 else "NOT completed"
-print("[demo] transport %s: the slave followed the master through the tube alone (no link);"
-      % done)
-print("[demo]   payload %.2f m from its goal, path RMS %.2f m; slave altitude loss %.3f m vs "
-      "F_z/k_z = %.3f m predicted; force estimate RMS error %.2f N"
-      % (m["payload_goal_error_m"], m["payload_path_rms_m"], m["slave_altitude_loss_m"],
-         m["predicted_altitude_loss_m"], m["slave_force_rms_error_N"]))
+g = lambda k: m.get(k, float("nan"))
+done = "COMPLETED" if m.get("completed") == 1 else "NOT completed"
+print("[demo] transport %s: the slave followed the master through the tube alone (no link)." % done)
+rows = [
+    ("slave altitude loss (m)", "%.3f" % g("slave_altitude_loss_m"),
+     "F_z/k_z = %.3f predicted; the paper: the slave sinks by F_z/k_z" % g("predicted_altitude_loss_m")),
+    ("  error vs F_z/k_z (m)", "%.3f" % g("altitude_loss_prediction_error_m"), "-"),
+    ("slave force estimate RMS error (N)", "%.2f" % g("slave_force_rms_error_N"),
+     "hover, VI: 0.43 / 0.49 / 0.57 (x / y / z, Table I)"),
+    ("payload path RMS (m)", "%.2f" % g("payload_path_rms_m"), "- (Fig. 9-10: paths)"),
+    ("payload goal error (m)", "%.2f" % g("payload_goal_error_m"), "-"),
+    ("max wire tension (N)", "%.1f" % g("max_wire_tension_N"), "- (Fig. 11: slave force)"),
+    ("max tilt (deg)", "%.1f" % g("max_tilt_deg"), "-"),
+]
+w = max(len(r[0]) for r in rows)
+print("[demo]   %-*s  %-9s  %s" % (w, "quantity", "measured", "paper"))
+for name, value, paper in rows:
+    print("[demo]   %-*s  %-9s  %s" % (w, name, value, paper))
 PY
+      /usr/bin/python3 "${root}/scripts/make_rviz_config.py" --scenario transport \
+        -o "${out}/replay.rviz" --replay "${out}/transport.bag" "${out}/replay.launch"
     fi
-    echo "[demo] plots and time series:"
-    ls -1 "${out}"/*.png "${out}"/*.csv 2>/dev/null | sed 's/^/  /'
+    echo "[demo] plots, time series and the flight log:"
+    ls -1 "${out}"/*.png "${out}"/*.csv "${out}"/*.bag 2>/dev/null | sed 's/^/  /'
+    if [ -f "${out}/replay.launch" ]; then
+      echo "[demo] replay it in rviz (force arrows, FSM state; needs a display):"
+      echo "  source scripts/env.sh && roslaunch ${out}/replay.launch"
+    fi
     [ "${scenario}" = transport ] || echo "[demo] note: the two-vehicle transport scenario does not exist yet; this was '${scenario}'."
     exit 0
   fi

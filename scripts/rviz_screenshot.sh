@@ -4,7 +4,8 @@
 # carried, the master pulling), rviz_wall_collision.png (just after the impact),
 # rviz_leash.png (the hand dragging the vehicle).
 #   scripts/rviz_screenshot.sh [SCENARIO ...]     (default: transport wall_collision leash)
-# IMG_DIR=docs/img, OUT_DIR=out/screenshots (scenario outputs), SEED=1, RTF=1.
+# IMG_DIR=docs/img, OUT_DIR=out/screenshots (scenario outputs), SEED=1, RTF (pacing),
+# FORCE_SCALE=0.25 m/N (the arrows' scale, /pfc_rviz/force_scale; named in the display).
 set -euo pipefail
 export PATH="/usr/bin:/bin:/usr/sbin:/sbin:${PATH}"
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -21,7 +22,7 @@ scenarios=("$@")
 moment() {
   case "$1" in
     transport) echo "time 24 ${RTF:-1}" ;;
-    wall_collision) echo "collision 0.0 ${RTF:-0.1}" ;;
+    wall_collision) echo "collision 0.0 ${RTF:-0.05}" ;;
     leash) echo "tension 1.5 ${RTF:-1}" ;;
     force_accuracy) echo "time 12 ${RTF:-1}" ;;
     landing) echo "time 10 ${RTF:-1}" ;;
@@ -44,8 +45,16 @@ for scenario in "${scenarios[@]}"; do
   out_dir="${out_root}/${scenario}"
   rm -rf "${out_dir}" && mkdir -p "${out_dir}"
   config="${out_dir}/pfc_${scenario}.rviz"
+  scale="${FORCE_SCALE:-0.25}"
   launch_file="$(/usr/bin/python3 "${root}/scripts/make_rviz_config.py" --scenario "${scenario}" \
-    -o "${config}" --launch-dir "${out_dir}")"
+    -o "${config}" --launch-dir "${out_dir}" --force-scale "${scale}")"
+  # Our own master first, so that the arrows' scale is set before the vehicles load.
+  roscore -p "${port}" >"${out_dir}/roscore.log" 2>&1 &
+  core_pid=$!
+  for _ in $(seq 60); do
+    rosparam set /pfc_rviz/force_scale "${scale}" 2>/dev/null && break
+    sleep 0.5
+  done
   read -r kind value pace <<<"$(moment "${scenario}")"
   echo "[screenshot] ${scenario}: waiting for ${kind} ${value} (logs in ${out_dir})"
   roslaunch -p "${port}" "${launch_file}" rviz:=false real_time_factor:="${pace}" \
@@ -97,5 +106,7 @@ EOF
   kill -INT "${launch_pid}" 2>/dev/null || true
   wait "${launch_pid}" 2>/dev/null || true
   wait "${rviz_pid}" 2>/dev/null || true
+  kill -INT "${core_pid}" 2>/dev/null || true
+  wait "${core_pid}" 2>/dev/null || true
 done
 exit "${status}"

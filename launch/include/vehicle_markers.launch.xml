@@ -5,12 +5,12 @@
 <launch>
   <arg name="manager"/>
   <arg name="mav_name"/>
-  <arg name="force_scale" default="0.1" doc="m of arrow per N"/>
+  <arg name="force_scale" default="" doc="m of arrow per N; empty: /pfc_rviz/force_scale, else 0.1"/>
   <arg name="show_covariance" default="false" doc="ellipsoid of the force covariance at the arrow tip"/>
   <node pkg="nodelet" type="nodelet" name="vehicle_markers"
         args="load passive_force_control/VehicleMarkers $(arg manager)" output="screen">
     <param name="mav_name" value="$(arg mav_name)"/>
-    <param name="force_scale" value="$(arg force_scale)"/>
+    <param if="$(eval force_scale != '')" name="force_scale" type="double" value="$(arg force_scale)"/>
     <param name="show_covariance" value="$(arg show_covariance)"/>
   </node>
 </launch>

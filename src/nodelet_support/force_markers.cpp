@@ -18,6 +18,10 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 constexpr int kArcSegments = 24;
 constexpr double kMinScale = 1e-3;  // rviz warns about (and hides) zero-scale markers
+// The estimate is a wide translucent arrow, the truth a thin opaque one inside it: both stay
+// visible where they agree.
+constexpr double kEstimatedShaft = 0.05;  // m
+constexpr double kTrueShaft = 0.025;      // m
 
 bool finite(const Eigen::Vector3d& v) {
   return v.allFinite();
@@ -63,15 +67,16 @@ class Builder {
 
   // An arrow from `origin` along scale * force, capped at max_arrow_length.
   void forceArrow(VehicleMarkerKind kind, const Eigen::Vector3d& origin,
-                  const Eigen::Vector3d& force, const ros::Time& stamp, const MarkerColour& c) {
+                  const Eigen::Vector3d& force, const ros::Time& stamp, const MarkerColour& c,
+                  double shaft) {
     Eigen::Vector3d arrow = s_.force_scale * force;
     const double length = arrow.norm();
     if (length > s_.max_arrow_length) arrow *= s_.max_arrow_length / length;
     visualization_msgs::Marker& m = add(kind, visualization_msgs::Marker::ARROW, stamp);
     m.points = {tf2::toMsg(origin), tf2::toMsg(Eigen::Vector3d(origin + arrow))};
     // Shaft and head diameter, head length: thick enough to be seen from 8 m away.
-    m.scale.x = 0.04;
-    m.scale.y = 0.09;
+    m.scale.x = shaft;
+    m.scale.y = 2.2 * shaft;
     m.scale.z = 0.08;
     setColour(c, &m);
   }
@@ -233,7 +238,7 @@ void buildVehicleMarkers(const VehicleMarkerInputs& in, const VehicleMarkerSetti
   if (has_estimate) {
     const Eigen::Vector3d f = toEigen(est->wrench.force);
     b.forceArrow(VehicleMarkerKind::kEstimatedForce, p, f, est->header.stamp,
-                 estimate_valid ? kEstimatedForceColour : kInvalidEstimateColour);
+                 estimate_valid ? kEstimatedForceColour : kInvalidEstimateColour, kEstimatedShaft);
     b.torqueArc(p, est->wrench.torque.z, est->header.stamp);
     const WrenchCovarianceStamped* cov = in.covariance.get();
     if (s.show_covariance && cov != nullptr && inWorld(cov->header)) {
@@ -247,7 +252,7 @@ void buildVehicleMarkers(const VehicleMarkerInputs& in, const VehicleMarkerSetti
   const geometry_msgs::WrenchStamped* truth = in.truth.get();
   if (located && truth != nullptr && inWorld(truth->header) && finiteWrench(*truth)) {
     b.forceArrow(VehicleMarkerKind::kTrueForce, p, toEigen(truth->wrench.force),
-                 truth->header.stamp, kTrueForceColour);
+                 truth->header.stamp, kTrueForceColour, kTrueShaft);
   }
 
   const AdmittanceStatus* fsm = in.admittance_status.get();

@@ -30,7 +30,11 @@ class VehicleMarkersNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     settings_.mav = nodelet_support::resolveMavName(nh, pnh);
     settings_.world_frame = nodelet_support::resolveWorldFrame(pnh);
-    pnh.param("force_scale", settings_.force_scale, settings_.force_scale);
+    // One scale for every vehicle's arrows: /pfc_rviz/force_scale (e.g. set by the screenshot
+    // script), overridden by the nodelet's own ~force_scale.
+    double scale = settings_.force_scale;
+    ros::param::get("/pfc_rviz/force_scale", scale);
+    pnh.param("force_scale", settings_.force_scale, scale);
     pnh.param("torque_scale", settings_.torque_scale, settings_.torque_scale);
     pnh.param("torque_radius", settings_.torque_radius, settings_.torque_radius);
     pnh.param("max_arrow_length", settings_.max_arrow_length, settings_.max_arrow_length);

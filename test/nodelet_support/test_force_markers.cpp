@@ -129,7 +129,11 @@ TEST(ForceMarkers, EstimatedTrueAndTorqueColoursDiffer) {
   EXPECT_EQ(colours.size(), 3U);
   EXPECT_FLOAT_EQ(markerOf(out, Kind::kEstimatedForce).color.g, kEstimatedForceColour.g);
   EXPECT_FLOAT_EQ(markerOf(out, Kind::kTrueForce).color.r, kTrueForceColour.r);
-  EXPECT_FLOAT_EQ(markerOf(out, Kind::kEstimatedForce).color.a, 1.0F);
+  // The truth is thinner and opaque, so that it shows inside the translucent estimate.
+  EXPECT_LT(markerOf(out, Kind::kTrueForce).scale.x, markerOf(out, Kind::kEstimatedForce).scale.x);
+  EXPECT_FLOAT_EQ(markerOf(out, Kind::kTrueForce).color.a, 1.0F);
+  EXPECT_LT(markerOf(out, Kind::kEstimatedForce).color.a, 1.0F);
+  EXPECT_GT(markerOf(out, Kind::kEstimatedForce).color.a, 0.3F);
 
   // An estimate the estimator does not call valid is drawn in the warning colour.
   auto status = boost::make_shared<ForceEstimatorStatus>();

@@ -62,13 +62,14 @@ struct VehicleMarkerInputs {
   nav_msgs::Path::ConstPtr prediction;
 };
 
-/// Colours (r, g, b): estimated force green (orange while the estimator is not valid), true
-/// force magenta, torque cyan; the text and reference by FSM state.
+/// Colours (r, g, b, a): estimated force translucent green (orange while the estimator is not
+/// valid) around the thinner opaque true force in magenta, torque cyan; the text and reference by
+/// FSM state.
 struct MarkerColour {
   float r, g, b, a;
 };
-constexpr MarkerColour kEstimatedForceColour{0.1F, 0.85F, 0.1F, 1.0F};
-constexpr MarkerColour kInvalidEstimateColour{1.0F, 0.55F, 0.0F, 1.0F};
+constexpr MarkerColour kEstimatedForceColour{0.1F, 0.85F, 0.1F, 0.55F};
+constexpr MarkerColour kInvalidEstimateColour{1.0F, 0.55F, 0.0F, 0.55F};
 constexpr MarkerColour kTrueForceColour{0.9F, 0.1F, 0.9F, 1.0F};
 constexpr MarkerColour kTorqueColour{0.0F, 0.8F, 0.9F, 1.0F};
 /// By AdmittanceStatus::state: idle grey, calibrating yellow, engaged green, collision red;
