@@ -5,7 +5,8 @@
 # rviz_leash.png (the hand dragging the vehicle).
 #   scripts/rviz_screenshot.sh [SCENARIO ...]     (default: transport wall_collision leash)
 # IMG_DIR=docs/img, OUT_DIR=out/screenshots (scenario outputs), SEED=1, RTF (pacing),
-# FORCE_SCALE=0.25 m/N (the arrows' scale, /pfc_rviz/force_scale; named in the display).
+# FORCE_SCALE=0.25 m/N (the arrows' scale, /pfc_rviz/force_scale; named in the display),
+# COVARIANCE=false (true: the force covariance ellipsoids).
 set -euo pipefail
 export PATH="/usr/bin:/bin:/usr/sbin:/sbin:${PATH}"
 root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
@@ -38,6 +39,8 @@ fi
 
 # shellcheck disable=SC1091
 source "${root}/scripts/env.sh"
+# shellcheck disable=SC1091
+source "${root}/scripts/rviz_master.sh"
 port=$((11400 + RANDOM % 500))
 export ROS_MASTER_URI="http://localhost:${port}"
 status=0
@@ -49,12 +52,7 @@ for scenario in "${scenarios[@]}"; do
   launch_file="$(/usr/bin/python3 "${root}/scripts/make_rviz_config.py" --scenario "${scenario}" \
     -o "${config}" --launch-dir "${out_dir}" --force-scale "${scale}")"
   # Our own master first, so that the arrows' scale is set before the vehicles load.
-  roscore -p "${port}" >"${out_dir}/roscore.log" 2>&1 &
-  core_pid=$!
-  for _ in $(seq 60); do
-    rosparam set /pfc_rviz/force_scale "${scale}" 2>/dev/null && break
-    sleep 0.5
-  done
+  pfc_start_master "${port}" "${scale}" "${COVARIANCE:-false}" "${out_dir}/roscore.log"
   read -r kind value pace <<<"$(moment "${scenario}")"
   echo "[screenshot] ${scenario}: waiting for ${kind} ${value} (logs in ${out_dir})"
   roslaunch -p "${port}" "${launch_file}" rviz:=false real_time_factor:="${pace}" \
@@ -106,7 +104,7 @@ EOF
   kill -INT "${launch_pid}" 2>/dev/null || true
   wait "${launch_pid}" 2>/dev/null || true
   wait "${rviz_pid}" 2>/dev/null || true
-  kill -INT "${core_pid}" 2>/dev/null || true
-  wait "${core_pid}" 2>/dev/null || true
+  kill -INT "${master_pid}" 2>/dev/null || true
+  wait "${master_pid}" 2>/dev/null || true
 done
 exit "${status}"

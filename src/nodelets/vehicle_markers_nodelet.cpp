@@ -30,15 +30,17 @@ class VehicleMarkersNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     settings_.mav = nodelet_support::resolveMavName(nh, pnh);
     settings_.world_frame = nodelet_support::resolveWorldFrame(pnh);
-    // One scale for every vehicle's arrows: /pfc_rviz/force_scale (e.g. set by the screenshot
-    // script), overridden by the nodelet's own ~force_scale.
+    // Every vehicle's at once: /pfc_rviz/force_scale and /pfc_rviz/show_covariance (e.g. set
+    // by the screenshot script), overridden by the nodelet's own ~force_scale, ~show_covariance.
     double scale = settings_.force_scale;
+    bool covariance = settings_.show_covariance;
     ros::param::get("/pfc_rviz/force_scale", scale);
+    ros::param::get("/pfc_rviz/show_covariance", covariance);
     pnh.param("force_scale", settings_.force_scale, scale);
+    pnh.param("show_covariance", settings_.show_covariance, covariance);
     pnh.param("torque_scale", settings_.torque_scale, settings_.torque_scale);
     pnh.param("torque_radius", settings_.torque_radius, settings_.torque_radius);
     pnh.param("max_arrow_length", settings_.max_arrow_length, settings_.max_arrow_length);
-    pnh.param("show_covariance", settings_.show_covariance, settings_.show_covariance);
     pnh.param("covariance_sigma", settings_.covariance_sigma, settings_.covariance_sigma);
     pnh.param("text_height", settings_.text_height, settings_.text_height);
     pnh.param("rate", rate_, rate_);
