@@ -5,7 +5,8 @@
 # rviz_leash.png (the hand dragging the vehicle).
 #   scripts/rviz_screenshot.sh [SCENARIO ...]     (default: transport wall_collision leash)
 # IMG_DIR=docs/img, OUT_DIR=out/screenshots (scenario outputs), SEED=1, RTF (pacing),
-# FORCE_SCALE=0.25 m/N (the arrows' scale, /pfc_rviz/force_scale; named in the display),
+# FORCE_SCALE (m/N, the arrows' scale for every scenario, /pfc_rviz/force_scale; named in the
+# display; default per scenario below),
 # COVARIANCE=false (true: the force covariance ellipsoids).
 set -euo pipefail
 export PATH="/usr/bin:/bin:/usr/sbin:/sbin:${PATH}"
@@ -18,17 +19,18 @@ scenarios=("$@")
 
 # When to take the picture: "time T" (sim s), "collision D" (D s after the FSM entered COLLISION),
 # "tension N" (a wire first pulls N newtons; at sim time 40 s at the latest).
-# The third word is the pacing (real-time factor): the impact lasts 0.1 s, so the wall run is
-# slowed down to let rviz draw the markers of that moment.
+# Then the pacing (real-time factor: the impact lasts 0.1 s, so the wall run is slowed down to
+# let rviz draw the markers of that moment) and the arrows' scale in m/N (a 35 N impact and a
+# 2 N wire pull on one screen).
 moment() {
   case "$1" in
-    transport) echo "time 24 ${RTF:-1}" ;;
-    wall_collision) echo "collision 0.0 ${RTF:-0.05}" ;;
-    leash) echo "tension 1.5 ${RTF:-1}" ;;
-    force_accuracy) echo "time 12 ${RTF:-1}" ;;
-    landing) echo "time 10 ${RTF:-1}" ;;
-    transport_n) echo "time 6 ${RTF:-1}" ;;
-    *) echo "time 10 ${RTF:-1}" ;;
+    transport) echo "time 24 ${RTF:-1} ${FORCE_SCALE:-0.25}" ;;
+    wall_collision) echo "collision 0.0 ${RTF:-0.05} ${FORCE_SCALE:-0.05}" ;;
+    leash) echo "tension 1.5 ${RTF:-1} ${FORCE_SCALE:-0.15}" ;;
+    force_accuracy) echo "time 12 ${RTF:-1} ${FORCE_SCALE:-0.25}" ;;
+    landing) echo "time 10 ${RTF:-1} ${FORCE_SCALE:-0.25}" ;;
+    transport_n) echo "time 6 ${RTF:-1} ${FORCE_SCALE:-0.25}" ;;
+    *) echo "time 10 ${RTF:-1} ${FORCE_SCALE:-0.25}" ;;
   esac
 }
 
@@ -48,12 +50,11 @@ for scenario in "${scenarios[@]}"; do
   out_dir="${out_root}/${scenario}"
   rm -rf "${out_dir}" && mkdir -p "${out_dir}"
   config="${out_dir}/pfc_${scenario}.rviz"
-  scale="${FORCE_SCALE:-0.25}"
+  read -r kind value pace scale <<<"$(moment "${scenario}")"
   launch_file="$(/usr/bin/python3 "${root}/scripts/make_rviz_config.py" --scenario "${scenario}" \
     -o "${config}" --launch-dir "${out_dir}" --force-scale "${scale}")"
   # Our own master first, so that the arrows' scale is set before the vehicles load.
   pfc_start_master "${port}" "${scale}" "${COVARIANCE:-false}" "${out_dir}/roscore.log"
-  read -r kind value pace <<<"$(moment "${scenario}")"
   echo "[screenshot] ${scenario}: waiting for ${kind} ${value} (logs in ${out_dir})"
   roslaunch -p "${port}" "${launch_file}" rviz:=false real_time_factor:="${pace}" \
     out_dir:="${out_dir}" seed:="${SEED:-1}" >"${out_dir}/roslaunch.log" 2>&1 &

@@ -260,7 +260,8 @@ void buildVehicleMarkers(const VehicleMarkerInputs& in, const VehicleMarkerSetti
     std::string text = s.mav + "  " + stateText(fsm);
     if (has_estimate) {
       char buffer[48];
-      std::snprintf(buffer, sizeof(buffer), "  |F| %.1f N", toEigen(est->wrench.force).norm());
+      std::snprintf(buffer, sizeof(buffer), "  |F| %.1f N  (%.2g m/N)",
+                    toEigen(est->wrench.force).norm(), s.force_scale);
       text += buffer;
     }
     visualization_msgs::Marker& m = b.add(

@@ -303,6 +303,7 @@ TEST(ForceMarkers, TextShowsStateAndForceMagnitudeAboveTheVehicle) {
   EXPECT_NE(t.text.find("firefly1"), std::string::npos);
   EXPECT_NE(t.text.find("engaged"), std::string::npos);
   EXPECT_NE(t.text.find("|F| 5.0 N"), std::string::npos) << t.text;
+  EXPECT_NE(t.text.find("(0.1 m/N)"), std::string::npos) << t.text;  // the arrows' scale
   EXPECT_GT(t.pose.position.z, 1.0);
   EXPECT_FLOAT_EQ(t.color.g, stateColour(AdmittanceStatus::ENGAGED).g);
 
