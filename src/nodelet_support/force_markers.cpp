@@ -219,6 +219,8 @@ void VehicleMarkerSettings::validate(const std::string& prefix) const {
   positive(covariance_sigma, "covariance_sigma");
   positive(text_height, "text_height");
   if (!std::isfinite(text_offset)) throw ParameterError(prefix + "text_offset", "must be finite");
+  if (!(rate > 0.0 && rate <= 100.0))
+    throw ParameterError(prefix + "rate", "must be in (0, 100] Hz");
   if (world_frame.empty()) throw ParameterError(prefix + "world_frame", "must not be empty");
 }
 

@@ -9,7 +9,6 @@
 #include <ros/ros.h>
 
 #include <boost/make_shared.hpp>
-#include <cmath>
 #include <memory>
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
@@ -43,7 +42,7 @@ class VehicleMarkersNodelet : public nodelet::Nodelet {
     pnh.param("max_arrow_length", settings_.max_arrow_length, settings_.max_arrow_length);
     pnh.param("covariance_sigma", settings_.covariance_sigma, settings_.covariance_sigma);
     pnh.param("text_height", settings_.text_height, settings_.text_height);
-    pnh.param("rate", rate_, rate_);
+    pnh.param("rate", settings_.rate, settings_.rate);
     pnh.param<std::string>("truth_topic", truth_topic_,
                            "/ground_truth/" + settings_.mav + "/external_wrench");
     diagnostics_ = std::make_unique<nodelet_support::ComponentDiagnostics>(
@@ -55,9 +54,6 @@ class VehicleMarkersNodelet : public nodelet::Nodelet {
         &mutex_);
     try {
       settings_.validate("~");
-      if (!(std::isfinite(rate_) && rate_ > 0.0 && rate_ <= 100.0)) {
-        throw ParameterError("~rate", "must be in (0, 100] Hz");
-      }
     } catch (const ParameterError& e) {
       NODELET_ERROR("VehicleMarkers %s: configuration refused: %s", settings_.mav.c_str(),
                     e.what());
@@ -65,10 +61,10 @@ class VehicleMarkersNodelet : public nodelet::Nodelet {
     }
     marker_pub_ = nh.advertise<visualization_msgs::MarkerArray>("markers", 2);
     // Wall time: a viewer wants 10 Hz whatever the simulation's pace.
-    timer_ =
-        nh.createWallTimer(ros::WallDuration(1.0 / rate_), &VehicleMarkersNodelet::onTimer, this);
+    timer_ = nh.createWallTimer(ros::WallDuration(1.0 / settings_.rate),
+                                &VehicleMarkersNodelet::onTimer, this);
     NODELET_DEBUG("VehicleMarkers %s: %.3f m/N, %.1f Hz, truth %s", settings_.mav.c_str(),
-                  settings_.force_scale, rate_, truth_topic_.c_str());
+                  settings_.force_scale, settings_.rate, truth_topic_.c_str());
   }
 
   template <class M>
@@ -118,7 +114,6 @@ class VehicleMarkersNodelet : public nodelet::Nodelet {
   std::mutex mutex_;
   nodelet_support::VehicleMarkerSettings settings_;
   nodelet_support::VehicleMarkerInputs inputs_;
-  double rate_ = 10.0;
   std::string truth_topic_;
   unsigned long published_ = 0;
   ros::Publisher marker_pub_;

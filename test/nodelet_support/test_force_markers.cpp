@@ -399,6 +399,9 @@ TEST(ForceMarkers, BadSettingsAreRefusedByName) {
   refused([](VehicleMarkerSettings& s) { s.covariance_sigma = kNaN; }, "covariance_sigma");
   refused([](VehicleMarkerSettings& s) { s.text_height = -0.1; }, "text_height");
   refused([](VehicleMarkerSettings& s) { s.world_frame.clear(); }, "world_frame");
+  refused([](VehicleMarkerSettings& s) { s.rate = 0.0; }, "rate");
+  refused([](VehicleMarkerSettings& s) { s.rate = 1000.0; }, "rate");
+  refused([](VehicleMarkerSettings& s) { s.rate = kNaN; }, "rate");
   EXPECT_NO_THROW(settings().validate("~"));
 }
 

@@ -46,6 +46,7 @@ struct VehicleMarkerSettings {
   double covariance_sigma = 2.0;  // ellipsoid semi-axes in standard deviations
   double text_height = 0.12;      // m
   double text_offset = 0.45;      // m above the vehicle
+  double rate = 10.0;             // Hz wall, (0, 100]: how often the nodelet publishes
   /// Throws ParameterError naming the bad field (prefix + name).
   void validate(const std::string& prefix) const;
 };
