@@ -1,8 +1,7 @@
 // ForceEstimator: thin ROS wrapper of estimation::UsqueForceEstimator (paper IV) and its
 // EstimatorMonitor. odometry + rotor_speeds -> external_wrench (world force, torque.z about z_B),
-// external_wrench_covariance, estimated_odometry, force_estimator_status, diagnostics (its rviz
-// markers: VehicleMarkers). Converts, publishes ConstPtrs (zero-copy in one manager), logs,
-// reports.
+// external_wrench_covariance, estimated_odometry, force_estimator_status, diagnostics (rviz:
+// VehicleMarkers). Converts, publishes ConstPtrs (zero-copy in one manager), logs and reports.
 #include <geometry_msgs/WrenchStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
