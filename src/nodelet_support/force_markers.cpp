@@ -259,10 +259,10 @@ void buildVehicleMarkers(const VehicleMarkerInputs& in, const VehicleMarkerSetti
 
   const AdmittanceStatus* fsm = in.admittance_status.get();
   if (located) {
-    std::string text = s.mav + "  " + stateText(fsm);
+    std::string text = s.mav + " " + stateText(fsm);
     if (has_estimate) {
       char buffer[48];
-      std::snprintf(buffer, sizeof(buffer), "  |F| %.1f N  (%.2g m/N)",
+      std::snprintf(buffer, sizeof(buffer), "\n|F| %.1f N  (%.2g m/N)",
                     toEigen(est->wrench.force).norm(), s.force_scale);
       text += buffer;
     }
