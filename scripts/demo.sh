@@ -45,7 +45,9 @@ print("[demo]   %-*s  %-9s  %s" % (w, "quantity", "measured", "paper"))
 for name, value, paper in rows:
     print("[demo]   %-*s  %-9s  %s" % (w, name, value, paper))
 PY
+      # A fixed camera: the bag has no tf for a camera to follow.
       /usr/bin/python3 "${root}/scripts/make_rviz_config.py" --scenario transport \
+        --target-frame "" --focal -1.2 0.4 1.2 --distance 7 \
         -o "${out}/replay.rviz" --replay "${out}/transport.bag" "${out}/replay.launch"
     fi
     echo "[demo] plots, time series and the flight log:"
