@@ -27,7 +27,8 @@ add_library(pfc_linear_mpc
   src/mpc/linear_mpc_proxqp_solver.cpp
   src/mpc/linear_mpc_qpoases_solver.cpp
   src/mpc/linear_mpc_reference.cpp
-  src/mpc/linear_mpc_supervisor.cpp)
+  src/mpc/linear_mpc_supervisor.cpp
+  src/mpc/reference_pairing.cpp)
 target_include_directories(pfc_linear_mpc PUBLIC include)
 # ProxQP is header-only; its include dir is private to keep its headers out of ours.
 target_include_directories(pfc_linear_mpc SYSTEM PRIVATE ${PROXSUITE_INCLUDE_DIR})
@@ -41,6 +42,9 @@ pfc_add_gtest(test_linear_mpc
   LIBRARIES pfc_linear_mpc)
 pfc_add_gtest(test_linear_mpc_supervisor
   SOURCES test/mpc/test_linear_mpc_supervisor.cpp
+  LIBRARIES pfc_linear_mpc)
+pfc_add_gtest(test_reference_pairing
+  SOURCES test/mpc/test_reference_pairing.cpp
   LIBRARIES pfc_linear_mpc)
 pfc_add_gtest(test_linear_mpc_allocation
   SOURCES test/mpc/test_linear_mpc_allocation.cpp
@@ -68,3 +72,7 @@ if(TARGET pfc_sim)
 endif()
 
 # The closed loop in the MuJoCo world (sim_hover) is a scenario: cmake/scenarios.cmake.
+
+# The whole vehicle chain in lockstep (estimator -> admittance -> MPC), docs/bridge.md.
+pfc_add_rostest_gtest(test_chain_lockstep test/determinism/chain_lockstep.test
+  SOURCES test/determinism/test_chain_lockstep.cpp)

@@ -14,6 +14,10 @@
   <arg name="mpc_config" default="$(find passive_force_control)/config/linear_mpc.yaml"/>
   <arg name="mpc_disturbance_source" default="" doc="none | observer | external_wrench; empty: the mpc_config's"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
+  <arg name="chain_lockstep" default="$(arg with_bridge)" doc="the command for odometry k comes from step k's estimator -> admittance -> MPC chain (docs/bridge.md Protocol); needs estimator and admittance"/>
+  <arg name="wait_for_first_reference" default="false" doc="the MPC answers no odometry before the scenario's first reference (the world waits at step 0)"/>
+  <arg name="reference_timeout" default="0.5" doc="wall s a step waits for its reference before the counted fallback"/>
+  <arg name="chain" value="$(eval chain_lockstep and with_estimator and with_admittance)"/>
   <arg name="manager" default="$(arg mav_name)_manager"/>
   <arg name="num_worker_threads" default="2" doc="the manager's worker threads (docs/performance.md)"/>
   <arg name="record_bag" default="" doc="path of the vehicle's flight log (FlightRecorder, vehicle preset); empty = off"/>
@@ -50,6 +54,7 @@
       <arg name="manager" value="$(arg manager)"/>
       <arg name="mav_name" value="$(arg mav_name)"/>
       <arg name="admittance_config" value="$(arg admittance_config)"/>
+      <arg name="chain_lockstep" value="$(arg chain)"/>
     </include>
     <include if="$(arg with_mpc)" file="$(find passive_force_control)/launch/include/linear_mpc.launch.xml">
       <arg name="manager" value="$(arg manager)"/>
@@ -57,6 +62,9 @@
       <arg name="vehicle_config" value="$(arg vehicle_config)"/>
       <arg name="mpc_config" value="$(arg mpc_config)"/>
       <arg name="disturbance_source" value="$(arg mpc_disturbance_source)"/>
+      <arg name="wait_for_reference" value="$(arg chain)"/>
+      <arg name="wait_for_first_reference" value="$(arg wait_for_first_reference)"/>
+      <arg name="reference_timeout" value="$(arg reference_timeout)"/>
     </include>
   </group>
 </launch>

@@ -6,9 +6,11 @@
   <arg name="manager"/>
   <arg name="mav_name"/>
   <arg name="admittance_config" default="$(find passive_force_control)/config/admittance_slave.yaml"/>
+  <arg name="chain_lockstep" default="false" doc="one reference per force_estimator_status step (stamp = its stamp)"/>
   <node pkg="nodelet" type="nodelet" name="admittance_controller"
         args="load passive_force_control/AdmittanceController $(arg manager)" output="screen">
     <param name="config_file" value="$(arg admittance_config)"/>
     <param name="mav_name" value="$(arg mav_name)"/>
+    <param name="chain_lockstep" value="$(arg chain_lockstep)"/>
   </node>
 </launch>

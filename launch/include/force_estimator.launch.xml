@@ -1,5 +1,5 @@
 <!-- ForceEstimator (USQUE UKF, paper IV) in a vehicle's nodelet manager. Topics relative to the
-     vehicle namespace: odometry, rotor_speeds -> external_wrench, external_wrench_covariance,
+     vehicle namespace: odometry, rotor_speeds -> external_wrench (one per fused odometry, stamp = its stamp), external_wrench_covariance,
      estimated_odometry, external_wrench_marker, force_estimator_status; diagnostics on
      /diagnostics. See docs/estimation.md. -->
 <launch>

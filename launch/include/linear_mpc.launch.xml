@@ -7,11 +7,17 @@
   <arg name="vehicle_config" default="$(find passive_force_control)/config/firefly.yaml"/>
   <arg name="mpc_config" default="$(find passive_force_control)/config/linear_mpc.yaml"/>
   <arg name="disturbance_source" default="" doc="none | observer | external_wrench; empty: the YAML's"/>
+  <arg name="wait_for_reference" default="false" doc="the command for odometry k waits for the reference stamped k"/>
+  <arg name="wait_for_first_reference" default="false"/>
+  <arg name="reference_timeout" default="0.5"/>
   <node pkg="nodelet" type="nodelet" name="linear_mpc"
         args="load passive_force_control/LinearMpc $(arg manager)" output="screen">
     <param name="config_file" value="$(arg mpc_config)"/>
     <param name="vehicle_config" value="$(arg vehicle_config)"/>
     <param name="mav_name" value="$(arg mav_name)"/>
+    <param name="wait_for_reference" value="$(arg wait_for_reference)"/>
+    <param name="wait_for_first_reference" value="$(arg wait_for_first_reference)"/>
+    <param name="reference_timeout" value="$(arg reference_timeout)"/>
     <param if="$(eval disturbance_source != '')" name="disturbance_source" value="$(arg disturbance_source)"/>
   </node>
 </launch>

@@ -171,6 +171,27 @@ AdmittanceWrenchOutcome AdmittanceRunner::addWrench(double stamp, const Eigen::V
   return out;
 }
 
+bool AdmittanceRunner::heldReference(double time, AdmittancePose* reference) const {
+  if (have_wrench_ && controller_.hasReference()) {
+    *reference = controller_.lastReference();
+    return true;
+  }
+  AdmittancePose desired;
+  if (desiredAt(time, &desired)) {
+    *reference = controller_.referenceFor(desired);
+    return true;
+  }
+  if (!have_start_pose_) return false;
+  *reference = start_pose_;
+  return true;
+}
+
+void AdmittanceRunner::holdStartPose(const AdmittancePose& pose) {
+  if (have_start_pose_ || !pose.position.allFinite() || !std::isfinite(pose.yaw)) return;
+  start_pose_ = pose;
+  have_start_pose_ = true;
+}
+
 AdmittanceTickOutcome AdmittanceRunner::tick(double now) {
   AdmittanceTickOutcome out;
   if (!have_wrench_) {

@@ -2,6 +2,9 @@
 // external_wrench + desired_pose | desired_trajectory + odometry -> reference (one per wrench
 // sample), status, virtual_spring_marker, diagnostics; services ~engage, ~disengage,
 // ~recalibrate, ~reset. The logic is in the core; this file converts, publishes, logs, diagnoses.
+// With ~chain_lockstep every step the estimator reports (force_estimator_status stamped k) gets
+// exactly one reference stamped k, and the stale hold runs on those stamps, not on a timer
+// (docs/bridge.md "Protocol").
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/WrenchStamped.h>
 #include <nav_msgs/Odometry.h>
@@ -22,6 +25,7 @@
 #include <vector>
 
 #include "passive_force_control/AdmittanceStatus.h"
+#include "passive_force_control/ForceEstimatorStatus.h"
 #include "passive_force_control/admittance/admittance_runner.h"
 #include "passive_force_control/model/parameter_error.h"
 #include "passive_force_control/model/quaternion_utils.h"
@@ -67,6 +71,7 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
       // Single private parameters may override the YAML (then all is validated again).
       pnh.getParam("auto_engage", parameters.calibration.auto_engage);
       pnh.getParam("stale_timeout", parameters.stale_timeout);
+      pnh.getParam("chain_lockstep", chain_lockstep_);
       parameters.validate();
     } catch (const ParameterError& e) {
       const std::string why = std::string(e.what()) + " (in " + source + ")";
@@ -85,27 +90,58 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
     subs_.push_back(nh.subscribe("desired_pose", 10, &Self::onDesiredPose, this, hints));
     subs_.push_back(nh.subscribe("desired_trajectory", 2, &Self::onDesiredTrajectory, this, hints));
     subs_.push_back(nh.subscribe("odometry", 10, &Self::onOdometry, this, hints));
+    if (chain_lockstep_) {
+      subs_.push_back(
+          nh.subscribe("force_estimator_status", 10, &Self::onEstimatorStep, this, hints));
+    }
     for (const admittance::AdmittanceCommand c : admittance::kAdmittanceCommands) {
       services_.push_back(pnh.advertiseService<Trigger::Request, Trigger::Response>(
           admittance::toString(c),
           [this, c](Trigger::Request&, Trigger::Response& res) { return onCommand(c, res); }));
     }
     watchdog_ = nh.createTimer(ros::Duration(parameters.controlPeriod()), &Self::onWatchdog, this);
-    NODELET_INFO("AdmittanceController %s: %s, %s", mav_.c_str(), source.c_str(),
-                 parameters.summary().c_str());
+    NODELET_INFO("AdmittanceController %s: %s, %s%s", mav_.c_str(), source.c_str(),
+                 parameters.summary().c_str(),
+                 chain_lockstep_ ? "; chain lockstep: one reference per estimator step" : "");
   }
 
   void onWrench(const geometry_msgs::WrenchStamped::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!inWorld(msg->header.frame_id, "external_wrench", Input::kWrench)) return;
     const auto& f = msg->wrench.force;
-    const admittance::AdmittanceWrenchOutcome out = runner_->addWrench(
-        msg->header.stamp.toSec(), Eigen::Vector4d(f.x, f.y, f.z, msg->wrench.torque.z),
-        ros::Time::now().toSec());
+    // In the chain the arrival time is the stamp: the hold must not depend on the load.
+    const double stamp = msg->header.stamp.toSec();
+    const admittance::AdmittanceWrenchOutcome out =
+        runner_->addWrench(stamp, Eigen::Vector4d(f.x, f.y, f.z, msg->wrench.torque.z),
+                           chain_lockstep_ ? stamp : ros::Time::now().toSec());
     log(out.log);
     if (out.result == admittance::AdmittanceWrenchResult::kStepped) {
       publish(msg->header.stamp, out.reference);
+      answered_ = msg->header.stamp;
     }
+  }
+
+  // One estimator step (status stamped k, published after its wrench if there was one): the
+  // step gets its one reference if the wrench did not give it (estimate not valid, no wrench).
+  void onEstimatorStep(const ForceEstimatorStatus::ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const ros::Time& stamp = msg->header.stamp;
+    if (stamp.isZero() || (!pending_.isZero() && stamp <= pending_)) return;  // re-sent step
+    pending_ = stamp;
+    const admittance::AdmittanceTickOutcome out = runner_->tick(stamp.toSec());
+    log(out.log);
+    if (out.marker_due && marker_pub_.getNumSubscribers() > 0) publishMarker(stamp);
+    answerPending();
+  }
+
+  // Answers the newest estimator step if it has no reference yet (e.g. the desired pose came
+  // after it: the world waits at its first step until the scenario has sent it).
+  void answerPending() {
+    if (!chain_lockstep_ || pending_.isZero() || answered_ == pending_) return;
+    admittance::AdmittancePose reference;
+    if (!runner_->heldReference(pending_.toSec(), &reference)) return;
+    publish(pending_, reference);
+    answered_ = pending_;
   }
 
   void onDesiredPose(const geometry_msgs::PoseStamped::ConstPtr& msg) {
@@ -117,6 +153,7 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
     }
     if (!inWorld(msg->header.frame_id, "desired_pose", Input::kDesired)) return;
     log(runner_->setDesiredPose(pose));
+    answerPending();
   }
 
   void onDesiredTrajectory(const trajectory_msgs::MultiDOFJointTrajectory::ConstPtr& msg) {
@@ -141,6 +178,7 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
       points[i].time = start + p.time_from_start.toSec();
     }
     log(runner_->setDesiredTrajectory(std::move(points)));
+    answerPending();
   }
 
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
@@ -154,10 +192,12 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
                     "odometry " + why + " (frame '" + msg->header.frame_id + "')");
     }
     log(runner_->setOdometry(s.stamp, s.position, s.velocity_world));
+    runner_->holdStartPose({s.position, model::yawFromQuaternion(s.orientation)});
   }
 
   void onWatchdog(const ros::TimerEvent&) {
     std::lock_guard<std::mutex> lock(mutex_);
+    if (chain_lockstep_) return;  // the estimator's steps drive the hold (onEstimatorStep)
     const ros::Time now = ros::Time::now();
     const admittance::AdmittanceTickOutcome out = runner_->tick(now.toSec());
     log(out.log);
@@ -288,6 +328,9 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
 
   std::mutex mutex_;
   std::unique_ptr<admittance::AdmittanceRunner> runner_;
+  bool chain_lockstep_ = false;
+  ros::Time pending_;   // stamp of the newest estimator step
+  ros::Time answered_;  // stamp of the newest reference published for a step
   std::string world_frame_;
   std::string mav_;
   std::string marker_ns_;  // mav_ + "/virtual_spring", built once

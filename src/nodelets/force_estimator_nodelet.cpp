@@ -141,14 +141,14 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     if (why) {
       NODELET_WARN_THROTTLE(kThrottle, "ForceEstimator %s: odometry rejected (%s, stamp %.6f)",
                             mav_.c_str(), why, t);
-      return;
+      return publishStepStatus(msg->header.stamp);
     }
     if (!estimator_->initialized()) {
       NODELET_WARN_THROTTLE(kThrottle, "ForceEstimator %s: odometry without rotor_speeds yet",
                             mav_.c_str());
-      return;
+      return publishStepStatus(msg->header.stamp);
     }
-    if (estimator_->time() != t) return;  // not fused
+    if (estimator_->time() != t) return publishStepStatus(msg->header.stamp);  // not fused
     const estimation::EstimateValidity now = estimator_->validity();
     if (now != before && now == estimation::EstimateValidity::kValid) {
       NODELET_INFO("ForceEstimator %s: estimate valid", mav_.c_str());
@@ -157,6 +157,13 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
                             estimation::toString(now));
     }
     publish(msg->header.stamp);
+  }
+
+  // An odometry message that was not fused still ends its step with a status (stamp = its
+  // stamp, no wrench): the chain lockstep counts one status per odometry (docs/bridge.md).
+  void publishStepStatus(const ros::Time& stamp) {
+    if (stamp.isZero()) return;
+    status_pub_.publish(ForceEstimatorStatus::ConstPtr(makeStatus(stamp)));
   }
 
   // What the core repaired on this message (it counts; the wrapper tells the operator).
@@ -264,9 +271,11 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     st->header.frame_id = world_frame_;
     st->validity = static_cast<std::uint8_t>(estimator_->validity());
     st->valid = estimator_->valid();
-    const Eigen::Vector2d std_dev = estimation::wrenchStd(*estimator_);
-    st->force_std_max = std_dev.x();
-    st->torque_std = std_dev.y();
+    if (estimator_->initialized()) {
+      const Eigen::Vector2d std_dev = estimation::wrenchStd(*estimator_);
+      st->force_std_max = std_dev.x();
+      st->torque_std = std_dev.y();
+    }
     st->odometry_accepted = c.odometry_accepted;
     st->odometry_rejected = estimation::odometryRejected(c);
     st->rotor_speeds_accepted = c.rotor_accepted;

@@ -2,6 +2,8 @@
 // initial hold, reference checks) around mpc::LinearMpc. odometry + reference | reference_
 // trajectory [+ external_wrench] -> command/attitude_thrust once per odometry message (stamp =
 // odometry stamp), predicted_trajectory, diagnostics. Converts, publishes, logs and reports.
+// With ~wait_for_reference the command for odometry k waits for the reference stamped k
+// (mpc::ReferencePairing; docs/bridge.md "Protocol").
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/WrenchStamped.h>
 #include <nav_msgs/Odometry.h>
@@ -11,6 +13,7 @@
 #include <tf2_eigen/tf2_eigen.h>
 #include <trajectory_msgs/MultiDOFJointTrajectory.h>
 
+#include <algorithm>
 #include <boost/make_shared.hpp>
 #include <memory>
 #include <mutex>
@@ -20,6 +23,7 @@
 #include "passive_force_control/AttitudeThrust.h"
 #include "passive_force_control/model/parameter_error.h"
 #include "passive_force_control/mpc/linear_mpc_supervisor.h"
+#include "passive_force_control/mpc/reference_pairing.h"
 #include "passive_force_control/nodelet_support/nodelet_support.h"
 #include "passive_force_control/nodelet_support/odometry_conversion.h"
 
@@ -69,6 +73,12 @@ class LinearMpcNodelet : public nodelet::Nodelet {
       }
       applyPrivateOverrides(pnh, &params, &safety);
       supervisor_ = std::make_unique<mpc::LinearMpcSupervisor>(params, safety);
+      mpc::ReferencePairingParameters pairing;
+      pnh.param("wait_for_reference", pairing.wait_for_reference, false);
+      pnh.param("wait_for_first_reference", pairing.wait_for_first_reference, false);
+      pnh.param("reference_timeout", pairing.reference_timeout, pairing.reference_timeout);
+      pnh.param("reference_startup_timeout", pairing.startup_timeout, pairing.startup_timeout);
+      pairing_ = std::make_unique<mpc::ReferencePairing>(pairing);
     } catch (const ParameterError& e) {
       NODELET_ERROR("linear MPC %s: configuration refused (%s): %s", mav_.c_str(), describe.c_str(),
                     e.what());
@@ -88,10 +98,25 @@ class LinearMpcNodelet : public nodelet::Nodelet {
     }
     watchdog_ = nh.createTimer(ros::Duration(1.0 / supervisor_->safety().failsafe_rate),
                                &LinearMpcNodelet::onWatchdog, this);
+    if (pairing_->parameters().waits()) {
+      // Wall clock: in lockstep the simulated clock stands still while a step waits.
+      const double period = std::min(0.05, pairing_->parameters().reference_timeout / 5.0);
+      pairing_timer_ =
+          nh.createWallTimer(ros::WallDuration(period), &LinearMpcNodelet::onPairingTimer, this);
+    }
     NODELET_INFO("linear MPC %s (%s): %d x %.2f s, %s (warm start %s), disturbance %s",
                  mav_.c_str(), describe.c_str(), params.horizon_steps, params.prediction_dt,
                  supervisor_->mpc().solverName(), params.warm_start ? "on" : "off",
                  mpc::toString(params.disturbance_source));
+    if (pairing_->parameters().waits()) {
+      NODELET_INFO(
+          "linear MPC %s: command for odometry k waits for %s (at most %.2f s wall, "
+          "%.1f s for the first)",
+          mav_.c_str(),
+          pairing_->parameters().wait_for_reference ? "the reference stamped k"
+                                                    : "the first reference",
+          pairing_->parameters().reference_timeout, pairing_->parameters().startup_timeout);
+    }
   }
 
   // The private parameters that predate `~overrides` (validated again by the core).
@@ -130,11 +155,14 @@ class LinearMpcNodelet : public nodelet::Nodelet {
                check != mpc::ReferenceCheck::kAccepted) {
       why = mpc::toString(check);  // counted by the supervisor
     }
-    if (why.empty()) return;
-    NODELET_WARN_THROTTLE(kThrottle,
-                          "%s: reference (%.2f, %.2f, %.2f) %s: refused, holding the last safe "
-                          "reference",
-                          mav_.c_str(), p.x, p.y, p.z, why.c_str());
+    if (!why.empty()) {
+      NODELET_WARN_THROTTLE(kThrottle,
+                            "%s: reference (%.2f, %.2f, %.2f) %s: refused, holding the last safe "
+                            "reference",
+                            mav_.c_str(), p.x, p.y, p.z, why.c_str());
+    }
+    // Refused or not, the admittance has answered this step: its command may be computed.
+    if (const auto held = pairing_->onReference(msg->header.stamp.toSec())) compute(*held);
   }
 
   void onTrajectory(const trajectory_msgs::MultiDOFJointTrajectoryConstPtr& msg) {
@@ -166,7 +194,8 @@ class LinearMpcNodelet : public nodelet::Nodelet {
       trajectory_.append(start + point.time_from_start.toSec(), r);
     }
     const mpc::ReferenceCheck check = supervisor_->setTrajectory(trajectory_);
-    if (check != mpc::ReferenceCheck::kAccepted) refuse(mpc::toString(check), true);
+    if (check != mpc::ReferenceCheck::kAccepted) return refuse(mpc::toString(check), true);
+    if (const auto held = pairing_->onTrajectory()) compute(*held);
   }
 
   void onWrench(const geometry_msgs::WrenchStampedConstPtr& msg) {
@@ -197,15 +226,37 @@ class LinearMpcNodelet : public nodelet::Nodelet {
               ? "frame '" + msg->header.frame_id + "' instead of '" + world_frame_ + "'"
               : nodelet_support::toString(problem);
       step = supervisor_->onUnusableOdometry(why, now.toSec());
-    } else {
-      step = supervisor_->onOdometry(
-          {s.position, s.velocity_world, s.orientation, s.angular_velocity_body}, s.stamp,
-          now.toSec(), ros::WallTime::now().toSec());
+      report(step);
+      // Still one command per odometry message: the hardware link waits for it.
+      publish(step.command, msg->header.stamp.isZero() ? now : msg->header.stamp);
+      return;
     }
+    held_stamp_ = msg->header.stamp;  // the pairing holds (or releases) this newest sample
+    const auto released =
+        pairing_->onOdometry({s.position, s.velocity_world, s.orientation, s.angular_velocity_body},
+                             s.stamp, ros::WallTime::now().toSec());
+    if (released) compute(*released);
+  }
+
+  // The command for a released odometry sample (the newest one: its stamp is held_stamp_).
+  void compute(const mpc::PairedOdometry& odometry) {
+    if (odometry.release != mpc::PairingRelease::kPaired) {
+      NODELET_WARN_THROTTLE(kThrottle,
+                            "%s: odometry %.3f: %s; command from the last reference (%u such "
+                            "fallbacks)",
+                            mav_.c_str(), odometry.stamp, mpc::toString(odometry.release),
+                            pairing_->counters().timeouts);
+    }
+    const mpc::SupervisorStep step = supervisor_->onOdometry(
+        odometry.state, odometry.stamp, ros::Time::now().toSec(), ros::WallTime::now().toSec());
     report(step);
-    // Still one command per odometry message: the hardware link waits for it.
-    publish(step.command, msg->header.stamp.isZero() ? now : msg->header.stamp);
-    if (!step.failsafe && path_pub_.getNumSubscribers() > 0) publishPath(msg->header.stamp);
+    publish(step.command, held_stamp_);
+    if (!step.failsafe && path_pub_.getNumSubscribers() > 0) publishPath(held_stamp_);
+  }
+
+  void onPairingTimer(const ros::WallTimerEvent&) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (const auto released = pairing_->poll(ros::WallTime::now().toSec())) compute(*released);
   }
 
   void report(const mpc::SupervisorStep& step) {
@@ -282,6 +333,12 @@ class LinearMpcNodelet : public nodelet::Nodelet {
     stat.add("solver_iterations_last", mpc.lastSolve().iterations);
     stat.add("fallback_count", mpc.fallbackCount());
     stat.add("last_rejection", c.last_rejection);
+    const mpc::PairingCounters& p = pairing_->counters();
+    stat.add("chain_wait_for_reference", pairing_->parameters().wait_for_reference);
+    stat.add("chain_paired", p.paired);
+    stat.add("chain_reference_timeouts", p.timeouts);
+    stat.add("chain_superseded_odometry", p.superseded);
+    stat.add("chain_unmatched_references", p.unmatched_references);
     const Eigen::Vector3d& d = mpc.disturbance();
     stat.addf("disturbance_accel", "%.3f %.3f %.3f", d.x(), d.y(), d.z());
   }
@@ -290,10 +347,13 @@ class LinearMpcNodelet : public nodelet::Nodelet {
   std::string world_frame_, mav_;
   std::string command_frame_;  // mav_ + "/base_link", built once (not per command)
   std::unique_ptr<mpc::LinearMpcSupervisor> supervisor_;
+  std::unique_ptr<mpc::ReferencePairing> pairing_;
+  ros::Time held_stamp_;                    // header stamp of the newest usable odometry
   mpc::MpcReferenceTrajectory trajectory_;  // conversion buffer, reused
   ros::Publisher command_pub_, path_pub_;
   ros::Subscriber odometry_sub_, reference_sub_, trajectory_sub_, wrench_sub_;
   ros::Timer watchdog_;
+  ros::WallTimer pairing_timer_;
   std::unique_ptr<nodelet_support::ComponentDiagnostics> diagnostics_;
 };
 

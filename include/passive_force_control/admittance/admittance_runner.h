@@ -154,6 +154,14 @@ class AdmittanceRunner {
   bool desiredAt(double time, AdmittancePose* desired) const;
   /// The odometry as the law sees it at `stamp`: valid only within odometry_timeout of it.
   AdmittanceVehicleState vehicleAt(double stamp) const;
+  /// The reference that answers a step stamped `time` when no wrench of that stamp stepped the
+  /// law (lockstep chain, docs/bridge.md "Protocol"): the desired pose while no wrench has come,
+  /// else the last reference (unchanged: the law only moves on a wrench); before any desired
+  /// pose the start pose (holdStartPose). False only without any of them.
+  bool heldReference(double time, AdmittancePose* reference) const;
+  /// Where the vehicle was at its first odometry (the first call counts): what a step is
+  /// answered with before the scenario sent a desired pose. Refused if not finite.
+  void holdStartPose(const AdmittancePose& pose);
   /// The spring from the desired position at `time` to the last reference; false without both.
   bool springAt(double time, AdmittanceSpringPolyline* points) const;
 
@@ -187,6 +195,8 @@ class AdmittanceRunner {
   AdmittanceVehicleState vehicle_;
   double odometry_stamp_ = 0.0;
 
+  AdmittancePose start_pose_;
+  bool have_start_pose_ = false;
   bool have_wrench_ = false;
   double last_wrench_stamp_ = 0.0;
   double pending_time_ = 0.0;  // stamp time not yet turned into steps, in [-T/2, T/2)
