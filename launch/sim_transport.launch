@@ -13,9 +13,8 @@
   <arg name="master_admittance_config" default="$(find passive_force_control)/config/admittance_master.yaml"/>
   <arg name="slave_admittance_config" default="$(find passive_force_control)/config/admittance_slave.yaml"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
-  <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 4.0)"
-       doc="lockstep pacing: results do not depend on it; 0 = as fast as possible (the bag recorder may then drop messages on a loaded machine)"/>
-  <arg name="flight_recorder" default="false" doc="also record in-process: OUT_DIR/world.bag, firefly1.bag, firefly2.bag (FlightRecorder)"/>
+  <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 0.0)"
+       doc="lockstep pacing: results do not depend on it; 0 = as fast as the whole-chain lockstep allows"/>
   <arg name="driver_required" default="true" doc="the launch ends when the driver is done (false inside rostest)"/>
 
   <!-- Model mismatch and scene overrides (world.launch; empty keeps the scene's): sweeps vary these. -->
@@ -31,7 +30,9 @@
   <arg name="fault_duration" default=""/>
   <arg name="fault_magnitude" default=""/>
   <arg name="fault_target" default=""/>
+  <!-- The driver loads the world nodelet once every stack is up and connected to it. -->
   <include file="$(find passive_force_control)/launch/world.launch">
+    <arg name="load" value="false"/>
     <arg name="mismatch" value="$(arg mismatch)"/>
     <arg name="mismatch_mass" value="$(arg mismatch_mass)"/>
     <arg name="mismatch_inertia" value="$(arg mismatch_inertia)"/>
@@ -49,38 +50,30 @@
     <arg name="lcm_url" value="$(arg lcm_url)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
-    <arg name="record_bag" value="$(eval out_dir + '/world.bag' if flight_recorder else '')"/>
+    <arg name="record_bag" value="$(arg out_dir)/world.bag"/>
     <arg name="record_topics" value="/ground_truth/payload/pose:geometry_msgs/PoseStamped
+      /ground_truth/wire_tensions:std_msgs/Float64MultiArray
       /ground_truth/firefly1/odometry:nav_msgs/Odometry /ground_truth/firefly2/odometry:nav_msgs/Odometry
       /ground_truth/firefly1/external_wrench:geometry_msgs/WrenchStamped
       /ground_truth/firefly2/external_wrench:geometry_msgs/WrenchStamped"/>
   </include>
   <include file="$(find passive_force_control)/launch/vehicle.launch">
     <arg name="mav_name" value="firefly1"/>
-    <arg name="record_bag" value="$(eval out_dir + '/firefly1.bag' if flight_recorder else '')"/>
+    <arg name="record_bag" value="$(arg out_dir)/firefly1.bag"/>
     <arg name="role" value="master"/>
     <arg name="admittance_config" value="$(arg master_admittance_config)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
+    <arg name="wait_for_first_reference" value="true"/>
   </include>
   <include file="$(find passive_force_control)/launch/vehicle.launch">
     <arg name="mav_name" value="firefly2"/>
-    <arg name="record_bag" value="$(eval out_dir + '/firefly2.bag' if flight_recorder else '')"/>
+    <arg name="record_bag" value="$(arg out_dir)/firefly2.bag"/>
     <arg name="role" value="slave"/>
     <arg name="admittance_config" value="$(arg slave_admittance_config)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
+    <arg name="wait_for_first_reference" value="true"/>
   </include>
 
-  <include file="$(find passive_force_control)/launch/include/recorder.launch.xml">
-    <arg name="name" value="transport"/>
-    <arg name="out_dir" value="$(arg out_dir)"/>
-    <arg name="options" value="--tcpnodelay"/>
-    <arg name="topics" value="
-      /ground_truth/payload/pose /ground_truth/wire_tensions /ground_truth/firefly1/odometry
-      /ground_truth/firefly2/odometry /ground_truth/firefly1/external_wrench
-      /ground_truth/firefly2/external_wrench /firefly1/external_wrench /firefly2/external_wrench
-      /firefly1/desired_pose /firefly2/desired_pose /firefly1/reference /firefly2/reference
-      /firefly1/status /firefly2/status"/>
-  </include>
   <node pkg="passive_force_control" type="scenario_transport.py" name="transport_driver"
         output="screen" required="$(arg driver_required)">
     <param name="config" value="$(arg scenario_config)"/>

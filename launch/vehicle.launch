@@ -15,8 +15,8 @@
   <arg name="mpc_disturbance_source" default="" doc="none | observer | external_wrench; empty: the mpc_config's"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
   <arg name="chain_lockstep" default="$(arg with_bridge)" doc="the command for odometry k comes from step k's estimator -> admittance -> MPC chain (docs/bridge.md Protocol); needs estimator and admittance"/>
-  <arg name="wait_for_first_reference" default="false" doc="the MPC answers no odometry before the scenario's first reference (the world waits at step 0)"/>
-  <arg name="reference_timeout" default="0.5" doc="wall s a step waits for its reference before the counted fallback"/>
+  <arg name="wait_for_first_reference" default="false" doc="no command before the scenario's first input (the world waits at step 0): with the chain the admittance waits for its first desired pose/trajectory, without it the MPC for its first reference"/>
+  <arg name="reference_timeout" default="1.5" doc="wall s a step waits for its reference before the counted fallback (below the world's 2 s lockstep timeout; a stall shorter than this does not change the flight)"/>
   <arg name="chain" value="$(eval chain_lockstep and with_estimator and with_admittance)"/>
   <arg name="manager" default="$(arg mav_name)_manager"/>
   <arg name="num_worker_threads" default="2" doc="the manager's worker threads (docs/performance.md)"/>
@@ -55,6 +55,7 @@
       <arg name="mav_name" value="$(arg mav_name)"/>
       <arg name="admittance_config" value="$(arg admittance_config)"/>
       <arg name="chain_lockstep" value="$(arg chain)"/>
+      <arg name="wait_for_desired" value="$(eval chain and wait_for_first_reference)"/>
     </include>
     <include if="$(arg with_mpc)" file="$(find passive_force_control)/launch/include/linear_mpc.launch.xml">
       <arg name="manager" value="$(arg manager)"/>
@@ -63,7 +64,7 @@
       <arg name="mpc_config" value="$(arg mpc_config)"/>
       <arg name="disturbance_source" value="$(arg mpc_disturbance_source)"/>
       <arg name="wait_for_reference" value="$(arg chain)"/>
-      <arg name="wait_for_first_reference" value="$(arg wait_for_first_reference)"/>
+      <arg name="wait_for_first_reference" value="$(eval wait_for_first_reference and not chain)"/>
       <arg name="reference_timeout" value="$(arg reference_timeout)"/>
     </include>
   </group>

@@ -1,19 +1,20 @@
 #!/usr/bin/env python3
 """Driver and judge of the collaborative transport scenario (paper VI-E).
 
-Publishes the master's desired path and every slave's desired hover (only the shared lift
-schedule: no information flows from master to slave), lets `rosbag record` capture the run, then
-stops the recorder and computes metrics.json, CSV time series and PNG plots in ~out_dir.
+Sends the master's desired path and every slave's desired hover (only the shared lift schedule:
+no information flows from master to slave) as one sim-time trajectory each while the world waits
+at step 0, so the run does not depend on wall-clock timing; then closes the flight recorders
+(world and vehicles) and computes metrics.json, CSV time series and PNG plots in ~out_dir.
 Run through launch/sim_transport.launch; `--help` prints this text.
 """
 import math
 import os
 import sys
+import time
 
 import numpy as np
 import rospy
 import yaml
-from nav_msgs.msg import Odometry
 
 from pfc_scenario import bag as bagtools
 from pfc_scenario import outputs
@@ -23,6 +24,9 @@ from pfc_scenario import trajectory as ptraj
 from pfc_scenario.profile import WaypointProfile
 
 TAG = "transport"
+# What each vehicle manager subscribes once its stack is up (bridge, estimator, admittance, MPC).
+STACK_INPUTS = ("desired_trajectory", "rotor_speeds", "external_wrench", "reference",
+                "command/attitude_thrust")
 
 
 def load_config(path):
@@ -80,39 +84,41 @@ class Schedule:
         self.end = max(p.end_time for p in self.profiles.values())
 
 
-def wait_for_start_positions(names, timeout=60.0):
-    starts = {}
-
-    def cb(msg, name):
-        if name not in starts:
-            p = msg.pose.pose.position
-            starts[name] = (p.x, p.y, p.z)
-
-    subs = [rospy.Subscriber("/ground_truth/%s/odometry" % n, Odometry, cb, n, queue_size=1)
-            for n in names]
-    deadline = rospy.Time.now() + rospy.Duration(timeout)
-    while not rospy.is_shutdown() and len(starts) < len(names):
-        if rospy.Time.now() > deadline:
-            raise RuntimeError("no ground truth for %s" % sorted(set(names) - set(starts)))
-        rospy.sleep(0.05)
-    for s in subs:
-        s.unregister()
-    return starts
+def start_positions(names, world="/mujoco_world", timeout=60.0):
+    """{name: (x, y, z)} of every vehicle at t = 0, from the world's ~initial_state parameters
+    (set before its first step): the plan does not depend on when the driver starts."""
+    deadline = time.monotonic() + timeout
+    while not rospy.has_param(world + "/initial_state/vehicles"):
+        if rospy.is_shutdown() or time.monotonic() > deadline:
+            raise RuntimeError("no %s/initial_state after %.0f s: is the world loaded?"
+                               % (world, timeout))
+        time.sleep(0.05)
+    known = rospy.get_param(world + "/initial_state/vehicles")
+    missing = sorted(set(names) - set(known))
+    if missing:
+        raise RuntimeError("the world has no vehicle %s" % missing)
+    return {n: tuple(rospy.get_param("%s/initial_state/%s/position" % (world, n))) for n in names}
 
 
-def fly(cfg, schedule):
-    """Publishes every vehicle's desired pose at ~publish_rate (sim time) until 1 s after the
-    schedule's end; False on ROS shutdown."""
-    pubs = {n: ptraj.hold_publisher(n, queue_size=10) for n in schedule.profiles}
-
-    def publish(t):
-        stamp = rospy.Time.from_sec(t)
+def fly(cfg, names):
+    """Connects a latched trajectory publisher to every vehicle's stack, loads the world, plans
+    from its state at t = 0 and sends every vehicle's whole profile as one trajectory stamped on
+    sim time (the stacks answer no step before it has come, so no input depends on wall-clock
+    timing), then sleeps until 1 s after the schedule's end. Returns the schedule, or None on
+    ROS shutdown."""
+    pubs = {n: ptraj.trajectory_publisher(n) for n in names}
+    for n in names:
+        stack.wait_for_vehicle_stack(n, STACK_INPUTS, publishers=(pubs[n],))
+    with stack.loaded_world(TAG, wait_for_clock=False) as world:
+        # The plan starts at t = 0, from the world's initial state.
+        schedule = Schedule(cfg, start_positions(names), 0.0)
+        rospy.loginfo("transport: master %s, slaves %s, %.0f s of sim time", cfg["master"],
+                      cfg["slaves"], schedule.end - schedule.t0)
         for name, prof in schedule.profiles.items():
-            p = prof.sample(t)
-            pubs[name].publish(ptraj.pose(p[:3], p[3], stamp=stamp))
-
-    rate = rospy.Rate(float(cfg.get("publish_rate", 20.0)))
-    return stack.run_until(schedule.end + 1.0, None, TAG, on_tick=publish, pace=rate.sleep)
+            pubs[name].publish(ptraj.profile_trajectory(prof, schedule.t0, schedule.end + 1.0))
+        if not stack.run_until(schedule.end + 1.0, world, TAG):
+            return None
+        return schedule
 
 
 def force_torque_z(msg):
@@ -136,7 +142,6 @@ def analyse(cfg, schedule, bag_path, out_dir, k_z):
           "/ground_truth/wire_tensions": lambda m: list(m.data)}
     for n in names:
         ex[topics[n].odometry] = lambda m: bagtools.position_xyz(m) + tilt_deg(m)
-        ex["/%s/desired_pose" % n] = bagtools.position_xyz
         ex[topics[n].reference] = bagtools.position_xyz
         ex[topics[n].wrench] = force_torque_z
         ex[topics[n].true_wrench] = force_torque_z
@@ -146,10 +151,12 @@ def analyse(cfg, schedule, bag_path, out_dir, k_z):
         if len(t) == 0:
             raise RuntimeError("the bag has no messages on %s" % topic)
 
-    t_grid = np.arange(schedule.t0, schedule.end, 0.02)
+    # From the first recorded payload pose (the world's step 0 has no stamp: it is not logged).
+    t_grid = np.arange(max(schedule.t0, data["/ground_truth/payload/pose"][0][0]), schedule.end,
+                       0.02)
     P = bagtools.resample(*data["/ground_truth/payload/pose"], t_grid)
     truth = {n: bagtools.resample(*data[topics[n].odometry], t_grid) for n in names}
-    desired = {n: bagtools.resample(*data["/%s/desired_pose" % n], t_grid) for n in names}
+    desired = {n: np.array([schedule.profiles[n].sample(t)[:3] for t in t_grid]) for n in names}
     est = {n: bagtools.resample(*data[topics[n].wrench], t_grid) for n in names}
     gt_w = {n: bagtools.resample(*data[topics[n].true_wrench], t_grid) for n in names}
     status = {n: bagtools.resample(*data[topics[n].status], t_grid) for n in names}
@@ -260,26 +267,21 @@ def main():
     if "--help" in sys.argv or "-h" in sys.argv:
         print(__doc__)
         print("Private params: ~config (scenario YAML), ~slave_admittance_config, ~out_dir,\n"
-              "~recorder (rosbag record node name), ~bag (its output file).")
+              "flight logs OUT_DIR/world.bag and OUT_DIR/MAV.bag (FlightRecorder nodelets).")
         return 0
     rospy.init_node("transport_driver")
     cfg = load_config(rospy.get_param("~config"))
     out_dir = rospy.get_param("~out_dir")
-    recorder, bag_path = bagtools.recorder_params("transport", out_dir)
     k_z = admittance_stiffness_z(rospy.get_param("~slave_admittance_config"))
     if not k_z > 0.0:
         raise ValueError("the slave's k_z must be > 0 for the altitude-loss prediction")
     outputs.clear_stale_metrics(out_dir)
-    bagtools.wait_for_sim_time()
     names = [cfg["master"]] + list(cfg["slaves"])
-    starts = wait_for_start_positions(names)
-    schedule = Schedule(cfg, starts, rospy.Time.now().to_sec())
-    rospy.loginfo("transport: master %s, slaves %s, %.0f s of sim time", cfg["master"],
-                  cfg["slaves"], schedule.end - schedule.t0)
-    if not fly(cfg, schedule):
+    schedule = fly(cfg, names)
+    if schedule is None:
         return 0
-    bagtools.stop_recorder(recorder, bag_path)
-    metrics = analyse(cfg, schedule, bag_path, out_dir, k_z)
+    bags = bagtools.close_flight_logs(bagtools.flight_logs(out_dir, names))
+    metrics = analyse(cfg, schedule, bags, out_dir, k_z)
     outputs.write_and_log_metrics(TAG, out_dir, metrics)
     return 0
 

@@ -15,7 +15,6 @@ transport:
     - {offset: [-1.5, 0.0, 0.0], speed: 0.25, hold: 4.0}
     - {offset: [-1.5, 1.0, 0.0], speed: 0.25, hold: 4.0}
     - {offset: [-2.5, 1.0, 0.0], speed: 0.25, hold: 8.0}
-  publish_rate: 20.0        # Hz of sim time, desired poses
   analysis:
     goal_tolerance: 0.35    # m, payload centre's final horizontal distance from its goal
     min_payload_height: 0.3 # m, the tube must be carried, not dragged

@@ -7,10 +7,12 @@
   <arg name="mav_name"/>
   <arg name="admittance_config" default="$(find passive_force_control)/config/admittance_slave.yaml"/>
   <arg name="chain_lockstep" default="false" doc="one reference per force_estimator_status step (stamp = its stamp)"/>
+  <arg name="wait_for_desired" default="false" doc="with chain_lockstep: no reference (the world waits) before the first desired pose/trajectory"/>
   <node pkg="nodelet" type="nodelet" name="admittance_controller"
         args="load passive_force_control/AdmittanceController $(arg manager)" output="screen">
     <param name="config_file" value="$(arg admittance_config)"/>
     <param name="mav_name" value="$(arg mav_name)"/>
     <param name="chain_lockstep" value="$(arg chain_lockstep)"/>
+    <param name="wait_for_desired" value="$(arg wait_for_desired)"/>
   </node>
 </launch>

@@ -31,6 +31,38 @@ def stop_recorder(node_name, bag_path, timeout=30.0):
     raise RuntimeError("recorder %s did not close %s within %.0f s" % (node_name, bag_path, timeout))
 
 
+def flight_logs(out_dir, vehicles):
+    """[(close service, bag path)] of the FlightRecorders the scenario launches start with
+    the scenario launches: the world's (/flight_recorder, OUT/world.bag) and each vehicle's
+    (/MAV/flight_recorder, OUT/MAV.bag)."""
+    logs = [("/flight_recorder/close", os.path.join(out_dir, "world.bag"))]
+    logs += [("/%s/flight_recorder/close" % m, os.path.join(out_dir, m + ".bag")) for m in vehicles]
+    return logs
+
+
+def close_flight_logs(logs, timeout=60.0):
+    """Closes every FlightRecorder of `logs` (flight_logs) through its ~close service and returns
+    the bag paths. Raises RuntimeError if a recorder is missing, dropped a message or failed to
+    write: a judge never reads an incomplete flight log."""
+    from std_srvs.srv import Trigger
+    paths = []
+    for service, path in logs:
+        rospy.wait_for_service(service, timeout=timeout)
+        res = rospy.ServiceProxy(service, Trigger)()
+        if not res.success:
+            raise RuntimeError("%s failed: %s" % (service, res.message))
+        if " 0 dropped" not in res.message or " 0 write errors" not in res.message:
+            raise RuntimeError("%s: incomplete flight log: %s" % (service, res.message))
+        rospy.loginfo("%s", res.message)
+        deadline = time.monotonic() + timeout
+        while not os.path.exists(path) or os.path.exists(path + ".active"):
+            if time.monotonic() > deadline:
+                raise RuntimeError("%s did not appear within %.0f s" % (path, timeout))
+            time.sleep(0.05)
+        paths.append(path)
+    return paths
+
+
 VehicleTopics = collections.namedtuple(
     "VehicleTopics", ["true_wrench", "status", "odometry", "wrench", "reference"])
 
@@ -67,14 +99,17 @@ def vehicle_extractors(topics, status):
 
 def read_topics(bag_path, extractors):
     """extractors: topic -> function(msg) -> list of floats. Returns topic -> (t, values) arrays,
-    t from the message header stamp when it has one, else the bag receive time."""
+    t from the message header stamp when it has one, else the bag receive time. bag_path may be
+    a list of bags (the flight logs of the world and of each vehicle): each topic from one."""
     rows = {topic: ([], []) for topic in extractors}
-    with rosbag.Bag(bag_path) as bag:
-        for topic, msg, t_recv in bag.read_messages(topics=list(extractors.keys())):
-            header = getattr(msg, "header", None)
-            t = header.stamp.to_sec() if header is not None else t_recv.to_sec()
-            rows[topic][0].append(t)
-            rows[topic][1].append(extractors[topic](msg))
+    paths = [bag_path] if isinstance(bag_path, str) else list(bag_path)
+    for path in paths:
+        with rosbag.Bag(path) as bag:
+            for topic, msg, t_recv in bag.read_messages(topics=list(extractors.keys())):
+                header = getattr(msg, "header", None)
+                t = header.stamp.to_sec() if header is not None else t_recv.to_sec()
+                rows[topic][0].append(t)
+                rows[topic][1].append(extractors[topic](msg))
     out = {}
     for topic, (ts, vs) in rows.items():
         out[topic] = (np.asarray(ts, dtype=float), np.asarray(vs, dtype=float))

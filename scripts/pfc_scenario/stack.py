@@ -72,13 +72,15 @@ def start_world_from_params(tag):
 
 
 @contextlib.contextmanager
-def loaded_world(tag, recorder=None, recorded_topics=()):
+def loaded_world(tag, recorder=None, recorded_topics=(), wait_for_clock=True):
     """Context of a run: loads the world (start_world_from_params), waits until sim time runs
-    and `recorder` has a live connection on each of `recorded_topics` (each connects on its
-    own), yields the loader process and unloads the world on the way out, also on errors."""
+    (unless wait_for_clock is False: a world that waits at its first steps for the scenario's
+    input) and `recorder` has a live connection on each of `recorded_topics` (each connects on
+    its own), yields the loader process and unloads the world on the way out, also on errors."""
     world = start_world_from_params(tag)
     try:
-        bag.wait_for_sim_time()
+        if wait_for_clock:
+            bag.wait_for_sim_time()
         for topic in recorded_topics:
             wait_until_connected(recorder, topic)
         yield world

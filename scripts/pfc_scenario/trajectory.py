@@ -105,3 +105,28 @@ def straight_line(start, end, speed, ramp_time, t0, yaw=0.0, dt=0.05, frame="wor
         point.time_from_start = rospy.Duration.from_sec(t)
         msg.points.append(point)
     return msg, duration
+
+
+def profile_trajectory(profile, t0, t_end, dt=0.05, frame="world"):
+    """The whole `profile` (a WaypointProfile on sim time) from t0 to t_end as one
+    MultiDOFJointTrajectory stamped t0, points every dt (the admittance interpolates linearly):
+    sent before the world steps, it makes the scenario's input independent of wall-clock timing."""
+    if not t_end > t0 or not dt > 0.0:
+        raise ValueError("profile_trajectory: need t_end > t0 and dt > 0")
+    msg = MultiDOFJointTrajectory()
+    msg.header.stamp = rospy.Time.from_sec(t0)
+    msg.header.frame_id = frame
+    msg.joint_names = ["base_link"]
+    n = int(math.ceil((t_end - t0) / dt))
+    for i in range(n + 1):
+        t = min(t0 + i * dt, t_end)
+        x, y, z, yaw = (float(v) for v in profile.sample(t))
+        point = MultiDOFJointTrajectoryPoint()
+        tr = Transform()
+        tr.translation.x, tr.translation.y, tr.translation.z = x, y, z
+        tr.rotation.w = math.cos(yaw / 2.0)
+        tr.rotation.z = math.sin(yaw / 2.0)
+        point.transforms = [tr]
+        point.time_from_start = rospy.Duration.from_sec(t - t0)
+        msg.points.append(point)
+    return msg

@@ -119,7 +119,10 @@ SupervisorStep LinearMpcSupervisor::onOdometry(const model::RigidBodyState& stat
       std::chrono::duration<double, std::micro>(std::chrono::steady_clock::now() - start).count();
   has_odometry_ = true;
   last_stamp_ = stamp;
-  last_used_time_ = now;
+  // The silence is counted from the odometry's stamp, not from when it was handled: `now` (the
+  // simulated clock in lockstep) may lag behind the chain, so a handling time would make the
+  // watchdog depend on the machine's load; a stamp cannot.
+  last_used_time_ = stamp;
   last_used_wall_ = wall_now;
   ++counters_.commands;
   counters_.last_solve_us = step.solve_microseconds;

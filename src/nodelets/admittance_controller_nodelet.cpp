@@ -72,6 +72,7 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
       pnh.getParam("auto_engage", parameters.calibration.auto_engage);
       pnh.getParam("stale_timeout", parameters.stale_timeout);
       pnh.getParam("chain_lockstep", chain_lockstep_);
+      pnh.getParam("wait_for_desired", wait_for_desired_);
       parameters.validate();
     } catch (const ParameterError& e) {
       const std::string why = std::string(e.what()) + " (in " + source + ")";
@@ -100,9 +101,10 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
           [this, c](Trigger::Request&, Trigger::Response& res) { return onCommand(c, res); }));
     }
     watchdog_ = nh.createTimer(ros::Duration(parameters.controlPeriod()), &Self::onWatchdog, this);
-    NODELET_INFO("AdmittanceController %s: %s, %s%s", mav_.c_str(), source.c_str(),
+    NODELET_INFO("AdmittanceController %s: %s, %s%s%s", mav_.c_str(), source.c_str(),
                  parameters.summary().c_str(),
-                 chain_lockstep_ ? "; chain lockstep: one reference per estimator step" : "");
+                 chain_lockstep_ ? "; chain lockstep: one reference per estimator step" : "",
+                 wait_for_desired_ ? " (none before the first desired pose/trajectory)" : "");
   }
 
   void onWrench(const geometry_msgs::WrenchStamped::ConstPtr& msg) {
@@ -192,7 +194,10 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
                     "odometry " + why + " (frame '" + msg->header.frame_id + "')");
     }
     log(runner_->setOdometry(s.stamp, s.position, s.velocity_world));
-    runner_->holdStartPose({s.position, model::yawFromQuaternion(s.orientation)});
+    // Waiting for the scenario's input: no start-pose hold, so step 0 stays unanswered.
+    if (!wait_for_desired_) {
+      runner_->holdStartPose({s.position, model::yawFromQuaternion(s.orientation)});
+    }
   }
 
   void onWatchdog(const ros::TimerEvent&) {
@@ -329,6 +334,7 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
   std::mutex mutex_;
   std::unique_ptr<admittance::AdmittanceRunner> runner_;
   bool chain_lockstep_ = false;
+  bool wait_for_desired_ = false;  // chain: no reference before the first desired pose/trajectory
   ros::Time pending_;   // stamp of the newest estimator step
   ros::Time answered_;  // stamp of the newest reference published for a step
   std::string world_frame_;

@@ -190,6 +190,7 @@ class MujocoWorldNodelet : public nodelet::Nodelet, public bridge::LockstepListe
       return;
     }
     truth_ = std::make_unique<WorldTruthPublisher>(nh, *world_, world_frame_, config_.marker_rate);
+    setInitialStateParameters(pnh, *world_);
     lock.unlock();
     world_thread_.start([this] { run(); });
   }

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <utility>
 
+#include "passive_force_control/model/quaternion_utils.h"
 #include "passive_force_control/nodelet_support/odometry_conversion.h"
 
 namespace passive_force_control {
@@ -156,6 +157,18 @@ void WorldTruthPublisher::publishMarkers(const sim::MujocoWorld& world, const ro
   visualization_msgs::MarkerArrayPtr markers(new visualization_msgs::MarkerArray);
   markers_.build(world, stamp, markers.get());
   marker_pub_.publish(visualization_msgs::MarkerArrayConstPtr(markers));
+}
+
+void setInitialStateParameters(ros::NodeHandle& pnh, const sim::MujocoWorld& world) {
+  pnh.deleteParam("initial_state");
+  std::vector<std::string> names;
+  for (const sim::VehicleTruth& v : world.groundTruth().vehicles) {
+    const Eigen::Vector3d& p = v.state.position;
+    pnh.setParam("initial_state/" + v.name + "/position", std::vector<double>{p.x(), p.y(), p.z()});
+    pnh.setParam("initial_state/" + v.name + "/yaw", model::yawFromQuaternion(v.state.orientation));
+    names.push_back(v.name);
+  }
+  pnh.setParam("initial_state/vehicles", names);
 }
 
 }  // namespace passive_force_control

@@ -17,6 +17,12 @@
 
 namespace passive_force_control {
 
+/// The state at t = 0 (before the first step) as private parameters: ~initial_state/NAME/
+/// position [x, y, z], ~initial_state/NAME/yaw, then ~initial_state/vehicles (the names, set
+/// last: its presence means complete). A scenario plans its inputs from these before the world
+/// steps, so its plan does not depend on when it first heard the ground truth.
+void setInitialStateParameters(ros::NodeHandle& pnh, const sim::MujocoWorld& world);
+
 class WorldTruthPublisher {
  public:
   /// Advertises every topic for the world's vehicles; `frame` stamps everything in the world.

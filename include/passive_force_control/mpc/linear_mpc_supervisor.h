@@ -110,7 +110,7 @@ class LinearMpcSupervisor {
   bool holding_initial_ = false;
   bool has_odometry_ = false;
   double last_stamp_ = 0.0;           // of the last used odometry
-  double last_used_time_ = 0.0;       // ROS time it arrived
+  double last_used_time_ = 0.0;       // stamp of the last usable odometry
   double last_used_wall_ = 0.0;       // wall time it arrived
   std::optional<double> lost_since_;  // ROS time the failsafe counts from
 };
