@@ -32,5 +32,12 @@ if(CATKIN_ENABLE_TESTING)
     foreach(test force_accuracy hover_mocap hover_vi landing leash transport wall_collision)
       add_rostest(test/sim_${test}.test DEPENDENCIES ${PFC_SCENARIO_NODELETS})
     endforeach()
+    # Bit for bit: a short transport three times (seed 5, seed 5 on a loaded machine, seed 6).
+    add_test(NAME pfc_determinism_transport
+      COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/determinism/check_determinism.py
+              --build ${CMAKE_BINARY_DIR} --launch sim_transport.launch --seed 5 --end-time 19.0
+              --arg scenario_config:=${PROJECT_SOURCE_DIR}/config/scenarios/transport_short.yaml
+              --out ${CMAKE_BINARY_DIR}/determinism/transport)
+    set_tests_properties(pfc_determinism_transport PROPERTIES TIMEOUT 900)
   endif()
 endif()
