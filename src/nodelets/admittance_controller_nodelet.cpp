@@ -126,7 +126,6 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
     pending_ = stamp;
     const admittance::AdmittanceTickOutcome out = runner_->tick(stamp.toSec());
     log(out.log);
-    if (out.marker_due && marker_pub_.getNumSubscribers() > 0) publishMarker(stamp);
     answerPending();
   }
 
