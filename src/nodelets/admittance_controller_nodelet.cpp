@@ -306,8 +306,8 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
   std::unique_ptr<admittance::AdmittanceRunner> runner_;
   bool chain_lockstep_ = false;
   bool wait_for_desired_ = false;  // chain: no reference before the first desired pose/trajectory
-  ros::Time pending_;   // stamp of the newest estimator step
-  ros::Time answered_;  // stamp of the newest reference published for a step
+  ros::Time pending_;              // stamp of the newest estimator step
+  ros::Time answered_;             // stamp of the newest reference published for a step
   std::string world_frame_;
   std::string mav_;
   std::array<double, static_cast<int>(admittance::AdmittanceLogKind::kCount)> last_logged_{};
