@@ -72,7 +72,12 @@ function(pfc_add_benchmark name)
     return()
   endif()
   cmake_parse_arguments(ARG "" "" "SOURCES;LIBRARIES" ${ARGN})
-  add_executable(${name} ${ARG_SOURCES})
+  # Not part of `make build`/`make test`: `make bench` builds the target `benchmarks`.
+  add_executable(${name} EXCLUDE_FROM_ALL ${ARG_SOURCES})
+  if(NOT TARGET benchmarks)
+    add_custom_target(benchmarks)
+  endif()
+  add_dependencies(benchmarks ${name})
   target_link_libraries(${name} ${ARG_LIBRARIES} benchmark::benchmark)
   target_compile_definitions(${name} PRIVATE PFC_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
   set_target_properties(${name} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
@@ -99,10 +104,12 @@ pfc_add_benchmark(bench_model SOURCES benchmarks/bench_model.cpp LIBRARIES pfc_m
 # --- what every nodelet does the same way (ROS): odometry conversion, config, diagnostics -------
 add_library(pfc_nodelet_support
   src/nodelet_support/nodelet_support.cpp
-  src/nodelet_support/odometry_conversion.cpp)
+  src/nodelet_support/odometry_conversion.cpp
+  src/nodelet_support/trajectory_conversion.cpp)
 target_link_libraries(pfc_nodelet_support PUBLIC pfc_model ${catkin_LIBRARIES})
 pfc_add_gtest(test_nodelet_support
   SOURCES test/nodelet_support/test_odometry_conversion.cpp test/nodelet_support/test_worker_thread.cpp
+          test/nodelet_support/test_trajectory_conversion.cpp
   LIBRARIES pfc_nodelet_support)
 
 # --- components, one file each (estimation, world, controllers) ------------------------------

@@ -54,9 +54,11 @@ build: deps $(ABS_BUILD)/CMakeCache.txt
 
 test: build
 	@cd $(ABS_BUILD) && env -u ROS_PACKAGE_PATH -u CMAKE_PREFIX_PATH \
-	  ctest --output-on-failure --timeout 900 $(CTEST_ARGS)
+	  ctest --output-on-failure --timeout 900 -j$(JOBS) $(CTEST_ARGS)
 
 bench: build
+	@env -u ROS_PACKAGE_PATH -u CMAKE_PREFIX_PATH cmake --build $(ABS_BUILD) -j$(JOBS) --target benchmarks -- --no-print-directory 2>&1 | \
+	  { grep -vE '^\[ *[0-9]+%\] (Built target|Generating)' || true; }
 	@PFC_BUILD_DIR=$(ABS_BUILD) OUT_DIR=$(OUT_DIR)/bench bash scripts/run_benchmarks.sh
 
 demo: build

@@ -26,7 +26,8 @@ install(TARGETS pfc_admittance
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 # --- nodelet ------------------------------------------------------------------------------------
-add_library(pfc_admittance_nodelet src/nodelets/admittance_controller_nodelet.cpp)
+add_library(pfc_admittance_nodelet src/nodelets/admittance_controller_nodelet.cpp
+  src/nodelets/admittance_status_message.cpp)
 target_link_libraries(pfc_admittance_nodelet pfc_admittance pfc_nodelet_support ${catkin_LIBRARIES})
 add_dependencies(pfc_admittance_nodelet ${PROJECT_NAME}_generate_messages_cpp)
 install(TARGETS pfc_admittance_nodelet

@@ -44,7 +44,8 @@ pfc_add_gtest(test_estimator_no_allocation
 pfc_add_benchmark(bench_estimator SOURCES benchmarks/bench_estimator.cpp LIBRARIES pfc_estimation)
 
 # ForceEstimator nodelet (thin wrapper; target name fixed by nodelets.xml).
-add_library(pfc_force_estimator_nodelet src/nodelets/force_estimator_nodelet.cpp)
+add_library(pfc_force_estimator_nodelet src/nodelets/force_estimator_nodelet.cpp
+  src/nodelets/force_estimator_status_message.cpp)
 target_link_libraries(pfc_force_estimator_nodelet pfc_estimation pfc_nodelet_support
   ${catkin_LIBRARIES})
 add_dependencies(pfc_force_estimator_nodelet ${PROJECT_NAME}_generate_messages_cpp)

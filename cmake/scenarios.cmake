@@ -31,6 +31,9 @@ if(CATKIN_ENABLE_TESTING)
   if(PFC_SCENARIO_STACK_BUILT)
     foreach(test force_accuracy hover_mocap hover_vi landing leash transport wall_collision)
       add_rostest(test/sim_${test}.test DEPENDENCIES ${PFC_SCENARIO_NODELETS})
+      # A closed loop takes both cores: `make test` (ctest -j) runs it alone.
+      set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_sim_${test}.test
+        PROPERTIES RUN_SERIAL TRUE)
     endforeach()
     # Bit for bit: a short transport three times (seed 5, seed 5 on a loaded machine, seed 6).
     add_test(NAME pfc_determinism_transport
@@ -38,6 +41,6 @@ if(CATKIN_ENABLE_TESTING)
               --build ${CMAKE_BINARY_DIR} --launch sim_transport.launch --seed 5 --end-time 19.0
               --arg scenario_config:=${PROJECT_SOURCE_DIR}/config/scenarios/transport_short.yaml
               --out ${CMAKE_BINARY_DIR}/determinism/transport)
-    set_tests_properties(pfc_determinism_transport PROPERTIES TIMEOUT 900)
+    set_tests_properties(pfc_determinism_transport PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
   endif()
 endif()

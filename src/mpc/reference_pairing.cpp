@@ -1,5 +1,7 @@
 #include "passive_force_control/mpc/reference_pairing.h"
 
+#include <cstdio>
+
 #include <cmath>
 
 #include "passive_force_control/model/parameter_error.h"
@@ -26,6 +28,16 @@ const char* toString(PairingRelease r) {
       return "no reference at all within reference_startup_timeout";
   }
   return "?";
+}
+
+std::string ReferencePairingParameters::describe() const {
+  if (!waits()) return "command for each odometry at once";
+  char text[160];
+  std::snprintf(text, sizeof(text),
+                "command for odometry k waits for %s (at most %.2f s wall, %.1f s for the first)",
+                wait_for_reference ? "the reference stamped k" : "the first reference",
+                reference_timeout, startup_timeout);
+  return text;
 }
 
 ReferencePairing::ReferencePairing(const ReferencePairingParameters& parameters)

@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "admittance_status_message.h"
 #include "passive_force_control/AdmittanceStatus.h"
 #include "passive_force_control/ForceEstimatorStatus.h"
 #include "passive_force_control/admittance/admittance_runner.h"
@@ -31,6 +32,7 @@
 #include "passive_force_control/model/quaternion_utils.h"
 #include "passive_force_control/nodelet_support/nodelet_support.h"
 #include "passive_force_control/nodelet_support/odometry_conversion.h"
+#include "passive_force_control/nodelet_support/trajectory_conversion.h"
 
 namespace passive_force_control {
 
@@ -59,9 +61,9 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
     mav_ = support::resolveMavName(nh, pnh);
     marker_ns_ = mav_ + "/virtual_spring";
     world_frame_ = support::resolveWorldFrame(pnh);
-    diagnostics_ = std::make_unique<support::ComponentDiagnostics>(
-        nh, pnh, getName(), mav_, "admittance controller " + mav_,
-        [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); }, &mutex_);
+    diagnostics_ =
+        support::makeDiagnostics(nh, pnh, getName(), this, &AdmittanceControllerNodelet::diagnose,
+                                 &mutex_, mav_, "admittance controller " + mav_);
     admittance::AdmittanceParameters parameters;
     std::string source = "~config_files";
     try {
@@ -162,22 +164,13 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     const std::string& frame = msg->header.frame_id;  // empty: the world frame
     if (!frame.empty() && !inWorld(frame, "desired_trajectory", Input::kDesired)) return;
-    const double start =
-        msg->header.stamp.isZero() ? ros::Time::now().toSec() : msg->header.stamp.toSec();
-    std::vector<admittance::AdmittanceDesiredTrajectory::Point> points(msg->points.size());
-    for (std::size_t i = 0; i < msg->points.size(); ++i) {
-      const auto& p = msg->points[i];
-      const bool one = p.transforms.size() == 1;
-      auto& pose = points[i].pose;
-      if (!one ||
-          !support::positionYawFromMsg(p.transforms[0].translation, p.transforms[0].rotation,
-                                       kOdometryQuaternionTolerance, &pose.position, &pose.yaw)) {
-        return reject(Input::kDesired,
-                      "desired_trajectory point " + std::to_string(i) +
-                          (one ? " is not finite or its quaternion is not unit"
-                               : " has not exactly one transform (one joint expected)"));
-      }
-      points[i].time = start + p.time_from_start.toSec();
+    const std::string why = support::trajectoryFromMsg(*msg, ros::Time::now().toSec(),
+                                                       kOdometryQuaternionTolerance, &samples_);
+    if (!why.empty()) return reject(Input::kDesired, "desired_trajectory " + why);
+    std::vector<admittance::AdmittanceDesiredTrajectory::Point> points(samples_.size());
+    for (std::size_t i = 0; i < samples_.size(); ++i) {
+      points[i].time = samples_[i].time;
+      points[i].pose = {samples_[i].position, samples_[i].yaw};
     }
     log(runner_->setDesiredTrajectory(std::move(points)));
     answerPending();
@@ -222,34 +215,10 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
   }
 
   void publishStatus(const ros::Time& stamp) {
-    const admittance::AdmittanceController& c = runner_->controller();
-    const admittance::AdmittanceOutput& out = c.output();
-    const admittance::AdmittanceFsm& fsm = c.fsm();
-    const admittance::AdmittanceCounters& n = runner_->counters();
     auto s = boost::make_shared<AdmittanceStatus>();
     s->header.stamp = stamp;
     s->header.frame_id = world_frame_;
-    s->state = static_cast<std::uint8_t>(fsm.state());
-    s->state_name = admittance::toString(fsm.state());
-    s->last_transition = admittance::toString(fsm.lastTransition());
-    s->stale_wrench = runner_->stale();
-    for (int i = 0; i < admittance::kAdmittanceAxisCount; ++i) {
-      s->axis_enabled[i] = c.parameters().axes[i].enabled;
-      s->axis_active[i] = out.axis_active[i] && !runner_->stale();
-      s->axis_limited[i] = out.axis_limited[i];
-      s->offset[i] = c.axis(i).offset();
-      s->offset_rate[i] = c.axis(i).rate();
-      s->wrench_offset[i] = fsm.bias()[i];
-      s->wrench[i] = out.corrected_wrench[i];
-      s->admitted_wrench[i] = out.admitted_wrench[i];
-    }
-    s->landing_progress = fsm.landingProgress();
-    s->calibration_progress = fsm.calibrationProgress();
-    s->safe_position = tf2::toMsg(c.safeReference().position);
-    s->rejected_wrench = n.rejected_wrench;
-    s->rejected_desired = n.rejected_desired;
-    s->rejected_odometry = n.rejected_odometry;
-    s->stale_events = n.stale_events;
+    fillAdmittanceStatus(*runner_, s.get());
     status_pub_.publish(AdmittanceStatus::ConstPtr(s));
   }
 
@@ -334,8 +303,11 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
   std::mutex mutex_;
   std::unique_ptr<admittance::AdmittanceRunner> runner_;
   bool chain_lockstep_ = false;
-  bool wait_for_desired_ = false;  // chain: no reference before the first desired pose/trajectory
-  ros::Time pending_;   // stamp of the newest estimator step
+  bool wait_for_desired_ = false;
+  std::vector<support::TrajectorySample>
+      samples_;        // conversion buffer, reused  // chain: no reference before the first desired
+                       // pose/trajectory
+  ros::Time pending_;  // stamp of the newest estimator step
   ros::Time answered_;  // stamp of the newest reference published for a step
   std::string world_frame_;
   std::string mav_;

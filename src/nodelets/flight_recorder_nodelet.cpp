@@ -32,9 +32,9 @@ class FlightRecorderNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     const std::string mav = nodelet_support::resolveMavName(nh, pnh);
-    diagnostics_ = std::make_unique<nodelet_support::ComponentDiagnostics>(
-        nh, pnh, getName(), mav, "flight recorder " + getName(),
-        [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); }, &mutex_);
+    diagnostics_ =
+        nodelet_support::makeDiagnostics(nh, pnh, getName(), this, &FlightRecorderNodelet::diagnose,
+                                         &mutex_, mav, "flight recorder " + getName());
     std::string refusal;
     try {
       recorder_ = std::make_unique<recorder::BagRecorder>(readConfig(pnh));

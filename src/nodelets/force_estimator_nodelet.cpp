@@ -18,6 +18,7 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <string>
 
+#include "force_estimator_status_message.h"
 #include "passive_force_control/ForceEstimatorStatus.h"
 #include "passive_force_control/RotorSpeeds.h"
 #include "passive_force_control/WrenchCovarianceStamped.h"
@@ -74,10 +75,9 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     } catch (const ParameterError& e) {
       error = e.what();
     }
-    diagnostics_ = std::make_unique<nodelet_support::ComponentDiagnostics>(
-        nh, pnh, getName(), mav_, "force estimator " + mav_,
-        [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); }, &mutex_,
-        settings_.diagnostics_period);
+    diagnostics_ = nodelet_support::makeDiagnostics(
+        nh, pnh, getName(), this, &ForceEstimatorNodelet::diagnose, &mutex_, mav_,
+        "force estimator " + mav_, settings_.diagnostics_period);
     if (!error.empty()) {
       // Refused at load: nothing is subscribed or advertised, the diagnostics say why.
       NODELET_ERROR("ForceEstimator %s: configuration refused: %s", mav_.c_str(), error.c_str());
@@ -266,24 +266,9 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
 
   boost::shared_ptr<ForceEstimatorStatus> makeStatus(const ros::Time& stamp) const {
     auto st = boost::make_shared<ForceEstimatorStatus>();
-    const estimation::EstimatorCounters c = monitor_->totals(estimator_->counters());
     st->header.stamp = stamp;
     st->header.frame_id = world_frame_;
-    st->validity = static_cast<std::uint8_t>(estimator_->validity());
-    st->valid = estimator_->valid();
-    if (estimator_->initialized()) {
-      const Eigen::Vector2d std_dev = estimation::wrenchStd(*estimator_);
-      st->force_std_max = std_dev.x();
-      st->torque_std = std_dev.y();
-    }
-    st->odometry_accepted = c.odometry_accepted;
-    st->odometry_rejected = estimation::odometryRejected(c);
-    st->rotor_speeds_accepted = c.rotor_accepted;
-    st->rotor_speeds_rejected = estimation::rotorSpeedsRejected(c);
-    st->clock_resets = c.clock_resets;
-    st->gap_resets = c.gap_resets;
-    st->stale_rotor_steps = c.stale_rotor_steps;
-    st->cholesky_failures = c.cholesky_failures;
+    fillForceEstimatorStatus(*estimator_, monitor_->totals(estimator_->counters()), st.get());
     return st;
   }
 

@@ -39,9 +39,9 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
     ros::NodeHandle& pnh = getPrivateNodeHandle();
     mav_ = nodelet_support::resolveMavName(nh, pnh);
     world_frame_ = nodelet_support::resolveWorldFrame(pnh);
-    diagnostics_ = std::make_unique<nodelet_support::ComponentDiagnostics>(
-        nh, pnh, getName(), mav_, "LCM hardware link " + mav_,
-        [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); }, &mutex_);
+    diagnostics_ =
+        nodelet_support::makeDiagnostics(nh, pnh, getName(), this, &HardwareBridgeNodelet::diagnose,
+                                         &mutex_, mav_, "LCM hardware link " + mav_);
     std::unique_lock<std::mutex> lock(mutex_);  // the timer's task runs once link_ exists
     try {
       readParameters(pnh);

@@ -20,29 +20,20 @@
 #include <pluginlib/class_list_macros.hpp>
 #include <string>
 
+#include "linear_mpc_configuration.h"
 #include "passive_force_control/AttitudeThrust.h"
 #include "passive_force_control/model/parameter_error.h"
 #include "passive_force_control/mpc/linear_mpc_supervisor.h"
 #include "passive_force_control/mpc/reference_pairing.h"
 #include "passive_force_control/nodelet_support/nodelet_support.h"
 #include "passive_force_control/nodelet_support/odometry_conversion.h"
+#include "passive_force_control/nodelet_support/trajectory_conversion.h"
 
 namespace passive_force_control {
 
 namespace {
 constexpr double kThrottle = 2.0;  // s between repeats of one kind of log line
 using nodelet_support::kOdometryQuaternionTolerance;
-
-// A usable reference pose (position, quaternion) from a message.
-template <typename Position>
-bool toReferencePoint(const Position& p, const geometry_msgs::Quaternion& q,
-                      mpc::MpcReferencePoint* r) {
-  Eigen::Vector3d position;
-  Eigen::Quaterniond orientation;
-  tf2::fromMsg(p, position);
-  tf2::fromMsg(q, orientation);
-  return mpc::referenceFromPose(position, orientation, kOdometryQuaternionTolerance, r);
-}
 }  // namespace
 
 class LinearMpcNodelet : public nodelet::Nodelet {
@@ -54,34 +45,16 @@ class LinearMpcNodelet : public nodelet::Nodelet {
     ros::NodeHandle& nh = getNodeHandle();
     mav_ = nodelet_support::resolveMavName(nh, pnh);
     command_frame_ = mav_ + "/base_link";
-    diagnostics_ = std::make_unique<nodelet_support::ComponentDiagnostics>(
-        nh, pnh, getName(), mav_, "linear mpc " + mav_,
-        [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); }, &mutex_);
-    std::string describe = "defaults";
+    diagnostics_ = nodelet_support::makeDiagnostics(
+        nh, pnh, getName(), this, &LinearMpcNodelet::diagnose, &mutex_, mav_, "linear mpc " + mav_);
+    LinearMpcNodeletConfig config;
     try {
-      const std::string vehicle_file = pnh.param<std::string>("vehicle_config", "");
-      const model::FireflyParameters vehicle =
-          vehicle_file.empty() ? model::FireflyParameters()
-                               : model::FireflyParameters::fromYamlFile(vehicle_file);
-      mpc::LinearMpcParameters params = mpc::LinearMpcParameters::defaultsFor(vehicle);
-      mpc::LinearMpcSafetyParameters safety;
-      if (pnh.hasParam("config_files") || pnh.hasParam("config_file")) {
-        const LayeredConfig config = nodelet_support::loadComponentConfig(pnh);
-        describe = config.describe();
-        params = mpc::LinearMpcParameters::fromYaml(config.reader(), vehicle);
-        safety = mpc::LinearMpcSafetyParameters::fromYaml(config.reader());
-      }
-      applyPrivateOverrides(pnh, &params, &safety);
-      supervisor_ = std::make_unique<mpc::LinearMpcSupervisor>(params, safety);
-      mpc::ReferencePairingParameters pairing;
-      pnh.param("wait_for_reference", pairing.wait_for_reference, false);
-      pnh.param("wait_for_first_reference", pairing.wait_for_first_reference, false);
-      pnh.param("reference_timeout", pairing.reference_timeout, pairing.reference_timeout);
-      pnh.param("reference_startup_timeout", pairing.startup_timeout, pairing.startup_timeout);
-      pairing_ = std::make_unique<mpc::ReferencePairing>(pairing);
+      config = loadLinearMpcNodeletConfig(pnh);
+      supervisor_ = std::make_unique<mpc::LinearMpcSupervisor>(config.params, config.safety);
+      pairing_ = std::make_unique<mpc::ReferencePairing>(config.pairing);
     } catch (const ParameterError& e) {
-      NODELET_ERROR("linear MPC %s: configuration refused (%s): %s", mav_.c_str(), describe.c_str(),
-                    e.what());
+      NODELET_ERROR("linear MPC %s: configuration refused (%s): %s", mav_.c_str(),
+                    config.source.c_str(), e.what());
       diagnostics_->refuse(e.what());
       return;
     }
@@ -105,35 +78,11 @@ class LinearMpcNodelet : public nodelet::Nodelet {
           nh.createWallTimer(ros::WallDuration(period), &LinearMpcNodelet::onPairingTimer, this);
     }
     NODELET_INFO("linear MPC %s (%s): %d x %.2f s, %s (warm start %s), disturbance %s",
-                 mav_.c_str(), describe.c_str(), params.horizon_steps, params.prediction_dt,
+                 mav_.c_str(), config.source.c_str(), params.horizon_steps, params.prediction_dt,
                  supervisor_->mpc().solverName(), params.warm_start ? "on" : "off",
                  mpc::toString(params.disturbance_source));
     if (pairing_->parameters().waits()) {
-      NODELET_INFO(
-          "linear MPC %s: command for odometry k waits for %s (at most %.2f s wall, "
-          "%.1f s for the first)",
-          mav_.c_str(),
-          pairing_->parameters().wait_for_reference ? "the reference stamped k"
-                                                    : "the first reference",
-          pairing_->parameters().reference_timeout, pairing_->parameters().startup_timeout);
-    }
-  }
-
-  // The private parameters that predate `~overrides` (validated again by the core).
-  static void applyPrivateOverrides(ros::NodeHandle& pnh, mpc::LinearMpcParameters* params,
-                                    mpc::LinearMpcSafetyParameters* safety) {
-    std::string text;
-    if (pnh.getParam("disturbance_source", text)) {
-      params->disturbance_source = mpc::parseDisturbanceSource(text, "~disturbance_source");
-    }
-    if (pnh.getParam("solver", text)) params->solver = mpc::parseSolverType(text, "~solver");
-    pnh.param("odometry_timeout", safety->odometry_timeout, safety->odometry_timeout);
-    pnh.param("failsafe_hover_time", safety->failsafe_hover_time, safety->failsafe_hover_time);
-    try {
-      params->validate();
-      safety->validate();
-    } catch (const ParameterError& e) {
-      throw ParameterError("~" + e.key(), e.reason());
+      NODELET_INFO("linear MPC %s: %s", mav_.c_str(), pairing_->parameters().describe().c_str());
     }
   }
 
@@ -146,7 +95,9 @@ class LinearMpcNodelet : public nodelet::Nodelet {
     std::string why;
     if (!inWorld(msg->header.frame_id)) {
       why = "in frame '" + msg->header.frame_id + "', expected '" + world_frame_ + "'";
-    } else if (!toReferencePoint(msg->pose.position, msg->pose.orientation, &r)) {
+    } else if (!nodelet_support::positionYawFromMsg(msg->pose.position, msg->pose.orientation,
+                                                    kOdometryQuaternionTolerance, &r.position,
+                                                    &r.yaw)) {
       why = "not finite or bad quaternion";
     }
     if (!why.empty()) {
@@ -156,10 +107,8 @@ class LinearMpcNodelet : public nodelet::Nodelet {
       why = mpc::toString(check);  // counted by the supervisor
     }
     if (!why.empty()) {
-      NODELET_WARN_THROTTLE(kThrottle,
-                            "%s: reference (%.2f, %.2f, %.2f) %s: refused, holding the last safe "
-                            "reference",
-                            mav_.c_str(), p.x, p.y, p.z, why.c_str());
+      NODELET_WARN_THROTTLE(kThrottle, "%s: reference (%.2f, %.2f, %.2f) %s: refused, holding %s",
+                            mav_.c_str(), p.x, p.y, p.z, why.c_str(), "the last safe reference");
     }
     // Refused or not, the admittance has answered this step: its command may be computed.
     if (const auto held = pairing_->onReference(msg->header.stamp.toSec())) compute(*held);
@@ -175,23 +124,18 @@ class LinearMpcNodelet : public nodelet::Nodelet {
                             mav_.c_str(), why.c_str());
     };
     if (!inWorld(msg->header.frame_id)) return refuse("frame '" + msg->header.frame_id + "'");
-    if (msg->points.empty()) return refuse("no points");
-    const double start =
-        msg->header.stamp.isZero() ? ros::Time::now().toSec() : msg->header.stamp.toSec();
+    const std::string why = nodelet_support::trajectoryFromMsg(
+        *msg, ros::Time::now().toSec(), kOdometryQuaternionTolerance, &samples_);
+    if (!why.empty()) return refuse(why);
     trajectory_.clear();
-    trajectory_.reserve(msg->points.size());
-    for (const auto& point : msg->points) {
-      if (point.transforms.size() != 1 || point.velocities.size() > 1 ||
-          point.accelerations.size() > 1) {
-        return refuse("each point needs 1 transform and at most 1 velocity/acceleration");
-      }
+    trajectory_.reserve(samples_.size());
+    for (const nodelet_support::TrajectorySample& sample : samples_) {
       mpc::MpcReferencePoint r;
-      if (!toReferencePoint(point.transforms[0].translation, point.transforms[0].rotation, &r)) {
-        return refuse("NaN/Inf or non-unit quaternion");
-      }
-      if (!point.velocities.empty()) tf2::fromMsg(point.velocities[0].linear, r.velocity);
-      if (!point.accelerations.empty()) tf2::fromMsg(point.accelerations[0].linear, r.acceleration);
-      trajectory_.append(start + point.time_from_start.toSec(), r);
+      r.position = sample.position;
+      r.yaw = sample.yaw;
+      r.velocity = sample.velocity;
+      r.acceleration = sample.acceleration;
+      trajectory_.append(sample.time, r);
     }
     const mpc::ReferenceCheck check = supervisor_->setTrajectory(trajectory_);
     if (check != mpc::ReferenceCheck::kAccepted) return refuse(mpc::toString(check), true);
@@ -241,11 +185,8 @@ class LinearMpcNodelet : public nodelet::Nodelet {
   // The command for a released odometry sample (the newest one: its stamp is held_stamp_).
   void compute(const mpc::PairedOdometry& odometry) {
     if (odometry.release != mpc::PairingRelease::kPaired) {
-      NODELET_WARN_THROTTLE(kThrottle,
-                            "%s: odometry %.3f: %s; command from the last reference (%u such "
-                            "fallbacks)",
-                            mav_.c_str(), odometry.stamp, mpc::toString(odometry.release),
-                            pairing_->counters().timeouts);
+      NODELET_WARN_THROTTLE(kThrottle, "%s: odometry %.3f: %s; command from the last reference",
+                            mav_.c_str(), odometry.stamp, mpc::toString(odometry.release));
     }
     const mpc::SupervisorStep step = supervisor_->onOdometry(
         odometry.state, odometry.stamp, ros::Time::now().toSec(), ros::WallTime::now().toSec());
@@ -333,12 +274,8 @@ class LinearMpcNodelet : public nodelet::Nodelet {
     stat.add("solver_iterations_last", mpc.lastSolve().iterations);
     stat.add("fallback_count", mpc.fallbackCount());
     stat.add("last_rejection", c.last_rejection);
-    const mpc::PairingCounters& p = pairing_->counters();
     stat.add("chain_wait_for_reference", pairing_->parameters().wait_for_reference);
-    stat.add("chain_paired", p.paired);
-    stat.add("chain_reference_timeouts", p.timeouts);
-    stat.add("chain_superseded_odometry", p.superseded);
-    stat.add("chain_unmatched_references", p.unmatched_references);
+    for (const auto& [name, value] : pairing_->counters().named()) stat.add(name, value);
     const Eigen::Vector3d& d = mpc.disturbance();
     stat.addf("disturbance_accel", "%.3f %.3f %.3f", d.x(), d.y(), d.z());
   }
@@ -350,6 +287,7 @@ class LinearMpcNodelet : public nodelet::Nodelet {
   std::unique_ptr<mpc::ReferencePairing> pairing_;
   ros::Time held_stamp_;                    // header stamp of the newest usable odometry
   mpc::MpcReferenceTrajectory trajectory_;  // conversion buffer, reused
+  std::vector<nodelet_support::TrajectorySample> samples_;  // conversion buffer, reused
   ros::Publisher command_pub_, path_pub_;
   ros::Subscriber odometry_sub_, reference_sub_, trajectory_sub_, wrench_sub_;
   ros::Timer watchdog_;

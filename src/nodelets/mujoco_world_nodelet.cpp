@@ -6,7 +6,6 @@
 #include <pluginlib/class_list_macros.hpp>
 
 #include <atomic>
-#include <cmath>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -16,6 +15,7 @@
 #include "passive_force_control/model/parameter_error.h"
 #include "passive_force_control/nodelet_support/nodelet_support.h"
 #include "passive_force_control/nodelet_support/worker_thread.h"
+#include "world_launch_overrides.h"
 #include "world_truth_publisher.h"
 
 namespace passive_force_control {
@@ -47,150 +47,28 @@ struct WorldNodeletConfig {
   }
 };
 
-/// An optional double ROS parameter (a launch argument): false when unset, a ParameterError
-/// naming the key when it is not a finite number.
-bool optionalNumber(const ros::NodeHandle& pnh, const std::string& key, double* value) {
-  if (!pnh.hasParam(key)) {
-    return false;
-  }
-  if (!pnh.getParam(key, *value) || !std::isfinite(*value)) {
-    throw ParameterError(pnh.resolveName(key), "must be a finite number");
-  }
-  return true;
-}
-
-/// A mismatch fraction from a launch argument: truth = nominal * (1 + f), f in (-0.5, 0.5).
-bool optionalFraction(const ros::NodeHandle& pnh, const std::string& key, double* fraction) {
-  double f = 0.0;
-  if (!optionalNumber(pnh, key, &f)) {
-    return false;
-  }
-  if (!(f > -0.5 && f < 0.5)) {
-    throw ParameterError(pnh.resolveName(key),
-                         "must be a fraction in (-0.5, 0.5), got " + std::to_string(f));
-  }
-  *fraction = f;
-  return true;
-}
-
-/// `~fault` (a fault name) with `~fault_start`, `~fault_duration`, `~fault_magnitude`,
-/// `~fault_target`: one more entry of the scene's `faults:` list (docs/faults.md). The other
-/// keys without `~fault` are refused (a typo would otherwise inject nothing silently).
-void applyFaultOverride(const ros::NodeHandle& pnh, sim::WorldConfig* config) {
-  std::string name;
-  if (!pnh.getParam("fault", name) || name.empty()) {
-    for (const char* key : {"fault_start", "fault_duration", "fault_magnitude", "fault_target"}) {
-      if (pnh.hasParam(key)) {
-        throw ParameterError(pnh.resolveName(key), "is set but ~fault names no fault");
-      }
-    }
-    return;
-  }
-  sim::FaultConfig f;
-  if (!sim::faultKindFromString(name, &f.kind)) {
-    throw ParameterError(pnh.resolveName("fault"),
-                         "unknown fault '" + name + "' (known: " + sim::faultKindNames() + ")");
-  }
-  if (f.kind == sim::FaultKind::kRotorEfficiency) {
-    f.magnitude = 1.0;
-  }
-  optionalNumber(pnh, "fault_start", &f.start);
-  optionalNumber(pnh, "fault_duration", &f.duration);
-  optionalNumber(pnh, "fault_magnitude", &f.magnitude);
-  pnh.getParam("fault_target", f.target);
-  try {
-    f.validate();
-  } catch (const ParameterError& e) {
-    throw ParameterError(pnh.resolveName("fault_" + e.key()), e.reason());
-  }
-  config->faults.push_back(f);
-}
-
-/// bridge::LockstepWorld sends every step's estimate (a lockstep vehicle answers each one), so
-/// a dropout would silently do nothing here: refused until the link can withhold a state.
-void refuseUnsupportedFaults(const sim::WorldConfig& config) {
-  for (std::size_t i = 0; i < config.faults.size(); ++i) {
-    if (config.faults[i].kind == sim::FaultKind::kOdometryDropout) {
-      throw ParameterError(
-          "faults[" + std::to_string(i) + "].name",
-          "odometry_dropout is not supported by the world nodelet yet (the lockstep link sends "
-          "every state; docs/faults.md)");
-    }
-  }
-}
-
-/// Launch-time overrides of the scene (world.launch args, for sweeps): `~mismatch` (one
-/// fraction f: mass and inertia +f, thrust constant -f, the pessimistic signs: heavier and
-/// weaker than the flight code believes), then `~mismatch_mass`, `~mismatch_inertia`,
-/// `~mismatch_thrust_constant` (each truth = nominal * (1 + f)), `~payload_mass` (kg, the
-/// scene's payload body) and `~wire_length` (m, every wire the scene lists).
-void applyLaunchOverrides(const ros::NodeHandle& pnh, sim::WorldConfig* config) {
-  double f = 0.0;
-  if (optionalFraction(pnh, "mismatch", &f)) {
-    config->mismatch.mass = f;
-    config->mismatch.inertia = f;
-    config->mismatch.thrust_constant = -f;
-  }
-  optionalFraction(pnh, "mismatch_mass", &config->mismatch.mass);
-  optionalFraction(pnh, "mismatch_inertia", &config->mismatch.inertia);
-  optionalFraction(pnh, "mismatch_thrust_constant", &config->mismatch.thrust_constant);
-  double payload_mass = 0.0;
-  if (optionalNumber(pnh, "payload_mass", &payload_mass)) {
-    if (config->payload_body.empty()) {
-      throw ParameterError(pnh.resolveName("payload_mass"), "the scene has no payload");
-    }
-    if (!(payload_mass > 0.0)) {
-      throw ParameterError(pnh.resolveName("payload_mass"), "must be > 0 kg");
-    }
-    bool found = false;
-    for (sim::BodyMassOverride& o : config->mass_overrides) {
-      if (o.name == config->payload_body) {
-        o.mass = payload_mass;
-        found = true;
-      }
-    }
-    if (!found) {
-      config->mass_overrides.push_back({config->payload_body, payload_mass});
-    }
-  }
-  double wire_length = 0.0;
-  if (optionalNumber(pnh, "wire_length", &wire_length)) {
-    if (config->wire_overrides.empty()) {
-      throw ParameterError(pnh.resolveName("wire_length"), "the scene lists no wires");
-    }
-    if (!(wire_length > 0.0)) {
-      throw ParameterError(pnh.resolveName("wire_length"), "must be > 0 m");
-    }
-    for (sim::WireOverride& w : config->wire_overrides) {
-      w.length = wire_length;
-    }
-  }
-  applyFaultOverride(pnh, config);
-  refuseUnsupportedFaults(*config);
-  config->validate();
-}
-
 }  // namespace
 
+// The world thread (run) owns the simulation; ROS callbacks and the diagnostics timer only read
+// what it publishes, under mutex_.
 class MujocoWorldNodelet : public nodelet::Nodelet, public bridge::LockstepListener {
  private:
   void onInit() override {
-    ros::NodeHandle& nh = getNodeHandle();
-    ros::NodeHandle& pnh = getPrivateNodeHandle();
-    diagnostics_ = std::make_unique<nodelet_support::ComponentDiagnostics>(
-        nh, pnh, getName(), "mujoco_world", "MuJoCo world",
-        [this](diagnostic_updater::DiagnosticStatusWrapper& s) { diagnose(s); }, &mutex_);
+    diagnostics_ = nodelet_support::makeDiagnostics(getNodeHandle(), getPrivateNodeHandle(),
+                                                    getName(), this, &MujocoWorldNodelet::diagnose,
+                                                    &mutex_, "mujoco_world", "MuJoCo world");
     std::unique_lock<std::mutex> lock(mutex_);  // the timer's task runs once core_ exists
     try {
-      configure(pnh);
+      configure(getPrivateNodeHandle());
     } catch (const std::exception& e) {
       NODELET_FATAL("MujocoWorld: %s; the world does not start", e.what());
       diagnostics_->refuse(e.what());
       fail();
       return;
     }
-    truth_ = std::make_unique<WorldTruthPublisher>(nh, *world_, world_frame_, config_.marker_rate);
-    setInitialStateParameters(pnh, *world_);
+    truth_ = std::make_unique<WorldTruthPublisher>(getNodeHandle(), *world_, world_frame_,
+                                                   config_.marker_rate);
+    setInitialStateParameters(getPrivateNodeHandle(), *world_);
     lock.unlock();
     world_thread_.start([this] { run(); });
   }
@@ -233,7 +111,7 @@ class MujocoWorldNodelet : public nodelet::Nodelet, public bridge::LockstepListe
             sim::EstimatorConfig::fromPreset(type, world_config.estimator.preset);
       }
     }
-    applyLaunchOverrides(pnh, &world_config);
+    applyWorldLaunchOverrides(pnh, &world_config);
     sim::installMujocoHandlers();
     world_ = std::make_unique<sim::MujocoWorld>(world_config);
 

@@ -1,6 +1,9 @@
 #pragma once
 
+#include <array>
 #include <optional>
+#include <string>
+#include <utility>
 
 #include "passive_force_control/model/rigid_body_state.h"
 
@@ -17,6 +20,8 @@ struct ReferencePairingParameters {
   /// Throws ParameterError (key `~<name>`) for a timeout that is not finite and > 0.
   void validate() const;
   bool waits() const { return wait_for_reference || wait_for_first_reference; }
+  /// One line for the start-up log: what a command waits for and how long.
+  std::string describe() const;
 };
 
 /// Why a held odometry sample was released to the MPC.
@@ -38,6 +43,13 @@ struct PairingCounters {
   unsigned timeouts = 0;    // released by the bounded wait (a broken chain)
   unsigned superseded = 0;  // a newer odometry arrived while one was held: the held one dropped
   unsigned unmatched_references = 0;  // references whose stamp matched no held odometry
+  /// (diagnostic key, value), for diagnostics.
+  std::array<std::pair<const char*, unsigned>, 4> named() const {
+    return {{{"chain_paired", paired},
+             {"chain_reference_timeouts", timeouts},
+             {"chain_superseded_odometry", superseded},
+             {"chain_unmatched_references", unmatched_references}}};
+  }
 };
 
 /// Pairs odometry k with the reference stamped k, without ROS: the MPC computes the command for

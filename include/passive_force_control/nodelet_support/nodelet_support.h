@@ -66,4 +66,17 @@ class ComponentDiagnostics {
   ros::WallTimer timer_;
 };
 
+/// The diagnostics of `component` (a nodelet), filled by its member `task` under `mutex`:
+///   diagnostics_ = makeDiagnostics(nh, pnh, getName(), this, &Self::diagnose, &mutex_, id, name);
+template <class Component>
+std::unique_ptr<ComponentDiagnostics> makeDiagnostics(
+    ros::NodeHandle& nh, ros::NodeHandle& pnh, const std::string& node_name, Component* component,
+    void (Component::*task)(diagnostic_updater::DiagnosticStatusWrapper&), std::mutex* mutex,
+    const std::string& hardware_id, const std::string& name, double period = 1.0) {
+  return std::make_unique<ComponentDiagnostics>(
+      nh, pnh, node_name, hardware_id, name,
+      [component, task](diagnostic_updater::DiagnosticStatusWrapper& s) { (component->*task)(s); },
+      mutex, period);
+}
+
 }  // namespace passive_force_control::nodelet_support

@@ -1,0 +1,12 @@
+#pragma once
+
+// The admittance controller's state as a passive_force_control/AdmittanceStatus message.
+#include "passive_force_control/AdmittanceStatus.h"
+#include "passive_force_control/admittance/admittance_runner.h"
+
+namespace passive_force_control {
+
+/// Every field but the header (the caller stamps it).
+void fillAdmittanceStatus(const admittance::AdmittanceRunner& runner, AdmittanceStatus* s);
+
+}  // namespace passive_force_control
