@@ -84,6 +84,9 @@ if(TARGET pfc_sim)
     pfc_add_rostest_gtest(test_world_bridge test/world_bridge.test
       SOURCES test/bridge/test_world_bridge.cpp LIBRARIES pfc_model)
     add_dependencies(test_world_bridge pfc_world_nodelet pfc_hardware_bridge_nodelet)
+    # It checks 100 Hz real-time pacing: `make test` (ctest -j) runs it alone.
+    set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_world_bridge.test
+      PROPERTIES RUN_SERIAL TRUE)
     pfc_add_rostest_gtest(test_world_bridge_bad_input test/world_bridge_bad_input.test
       SOURCES test/bridge/test_world_bridge_bad_input.cpp LIBRARIES pfc_bridge pfc_model)
     add_dependencies(test_world_bridge_bad_input pfc_world_nodelet pfc_hardware_bridge_nodelet)
