@@ -3,17 +3,17 @@
      axis, LinearMpc); a scripted hand drags it by a 1 m string 2 m along x and 1 m along y at
      walking pace, stops and lets the string go slack. Ends by itself and writes
      OUT_DIR/metrics.json (follow_rms_m, displacement_error_m, drift_after_release_m, ...),
-     OUT_DIR/leash.csv, OUT_DIR/leash.png (and the bag it measured them from).
+     OUT_DIR/leash.csv, OUT_DIR/leash.png (and the flight logs world.bag, MAV.bag it measured them from).
        roslaunch passive_force_control sim_leash.launch out_dir:=/tmp/leash seed:=3 estimator:=vi
      The hand's path and timing are the scene's (world_config); the driver reads them from it.
      The world runs in lockstep as fast as the stack allows; the driver loads the world nodelet
-     only once the recorder and the vehicle stack are up, so no second of the run is missed. -->
+     only once the vehicle stack is up, so no second of the run is missed. -->
 <launch>
   <arg name="out_dir" default="$(find passive_force_control)/out/leash"/>
   <arg name="seed" default="1"/>
   <arg name="estimator" default="vi" doc="state estimate stand-in: vi or mocap"/>
   <arg name="rviz" default="false"/>
-  <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 5.0)" doc="pacing of the lockstep world; 0: as fast as it goes (results are the same, lockstep)"/>
+  <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 0.0)" doc="pacing of the lockstep world; 0: as fast as the whole-chain lockstep allows (results are the same)"/>
   <arg name="world_config" default="$(find passive_force_control)/config/scenes/leash_drag.yaml"/>
   <arg name="admittance_config" default="$(find passive_force_control)/config/admittance_leash.yaml"/>
   <arg name="hover_position" default="[0.0, 0.0, 1.6]" doc="desired pose of the vehicle (world, m)"/>
@@ -33,7 +33,7 @@
   <arg name="mismatch_inertia" default=""/>
   <arg name="mismatch_thrust_constant" default=""/>
   <arg name="wire_length" default=""/>
-  <!-- The driver loads the world nodelet once the recorder and the vehicle stack are up. -->
+  <!-- The driver loads the world nodelet once the vehicle stack is up. -->
   <include file="$(find passive_force_control)/launch/world.launch">
     <arg name="mismatch" value="$(arg mismatch)"/>
     <arg name="mismatch_mass" value="$(arg mismatch_mass)"/>
@@ -47,6 +47,10 @@
     <arg name="lcm_url" value="$(arg lcm_url)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="record_bag" value="$(arg out_dir)/world.bag"/>
+    <arg name="record_topics" value="/ground_truth/wire_tensions:std_msgs/Float64MultiArray
+      /ground_truth/$(arg mav_name)/odometry:nav_msgs/Odometry
+      /ground_truth/$(arg mav_name)/external_wrench:geometry_msgs/WrenchStamped"/>
   </include>
 
   <include file="$(find passive_force_control)/launch/vehicle.launch">
@@ -55,16 +59,9 @@
     <arg name="admittance_config" value="$(arg admittance_config)"/>
     <arg name="mpc_disturbance_source" value="$(arg mpc_disturbance_source)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
+    <arg name="record_bag" value="$(arg out_dir)/$(arg mav_name).bag"/>
   </include>
 
-  <include file="$(find passive_force_control)/launch/include/recorder.launch.xml">
-    <arg name="name" value="leash"/>
-    <arg name="out_dir" value="$(arg out_dir)"/>
-    <arg name="topics" value="
-      /ground_truth/$(arg mav_name)/odometry /ground_truth/$(arg mav_name)/external_wrench
-      /ground_truth/wire_tensions /$(arg mav_name)/external_wrench /$(arg mav_name)/reference
-      /$(arg mav_name)/status /$(arg mav_name)/odometry"/>
-  </include>
 
   <node pkg="passive_force_control" type="scenario_leash.py" name="leash_driver" output="screen"
         required="$(arg shutdown_at_end)">

@@ -4,7 +4,7 @@
 The vehicle hovers with the admittance controller fully compliant (k = 0 on every axis); the
 world's scripted hand drags it by a 1 m string, stops and lets the string go slack. This node
 sends the hover pose, waits until the world's sim time passes the end of the observation window,
-stops the bag recorder, and writes DIR/metrics.json, DIR/leash.csv and DIR/leash.png:
+closes the flight recorders, and writes DIR/metrics.json, DIR/leash.csv and DIR/leash.png:
 
 - follow_rms_m: RMS over the drag (hand moving) of the change of the horizontal vehicle-hand
   distance from its value when the drag starts (the string stays taut: the vehicle follows);
@@ -60,7 +60,6 @@ def main():
     hover = node.position_param("hover_position", [0.0, 0.0, 1.6])
     hover_yaw = float(node.checked_param("hover_yaw", 0.0, node.is_finite, "must be finite"))
     (observe,) = node.positive_params(observe_after_release=30.0)
-    recorder, bag_path = pbag.recorder_params(TAG, out_dir)
     hand_target = rospy.get_param("~hand", "hand")
     hand = HandProfile(world_config, hand_target)
     outputs.clear_stale_metrics(out_dir)
@@ -71,13 +70,13 @@ def main():
     pose_pub = ptraj.hold_at(mav, hover, hover_yaw)  # noqa: F841 (kept: latched)
     # Lockstep runs many times faster than real time: the world may start only once everything
     # that observes or takes part in the run is up.
-    stack.wait_for_vehicle_stack(mav, STACK_INPUTS, recorder, pbag.vehicle_topics(mav).odometry)
+    stack.wait_for_vehicle_stack(mav, STACK_INPUTS, publishers=(pose_pub,))
     with stack.loaded_world(TAG) as world:
         finished = stack.run_until(end_time, world, TAG)
     if not finished:
         return
-    pbag.stop_recorder(recorder, bag_path)
-    metrics = analyse(bag_path, mav, hand, observe, out_dir)
+    bags = pbag.close_flight_logs(pbag.flight_logs(out_dir, [mav]))
+    metrics = analyse(bags, mav, hand, observe, out_dir)
     outputs.write_and_log_metrics(TAG, out_dir, metrics)
 
 
