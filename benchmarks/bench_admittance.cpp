@@ -11,7 +11,7 @@ using namespace passive_force_control::admittance;
 // switching (the realistic worst case: every branch runs).
 static void BM_AdmittanceStep(benchmark::State& state) {
   AdmittanceParameters p = AdmittanceParameters::fromYamlFile(std::string(PFC_SOURCE_DIR) +
-                                                              "/config/admittance_slave.yaml");
+                                                              "/config/admittance.yaml");
   p.calibration.auto_engage = false;
   AdmittanceController c(p);
   AdmittancePose desired;
@@ -42,7 +42,7 @@ BENCHMARK(BM_AdmittanceStep);
 // base, desired selection, odometry freshness, one step of the law) and one watchdog tick.
 static void BM_AdmittanceRunnerWrench(benchmark::State& state) {
   AdmittanceParameters p = AdmittanceParameters::fromYamlFile(std::string(PFC_SOURCE_DIR) +
-                                                              "/config/admittance_slave.yaml");
+                                                              "/config/admittance.yaml");
   p.calibration.auto_engage = false;
   AdmittanceRunner r(p);
   AdmittancePose desired;

@@ -38,6 +38,7 @@ set_target_properties(pfc_linear_mpc PROPERTIES BUILD_RPATH ${qpOASES_LIBRARY_DI
 
 pfc_add_gtest(test_linear_mpc
   SOURCES test/mpc/test_linear_mpc.cpp test/mpc/test_linear_mpc_parameters.cpp
+          test/mpc/test_linear_mpc_admittance.cpp
   LIBRARIES pfc_linear_mpc)
 pfc_add_gtest(test_linear_mpc_supervisor
   SOURCES test/mpc/test_linear_mpc_supervisor.cpp

@@ -6,13 +6,13 @@
        odometry_topic:=/firefly2/msf_core/odometry rotor_speeds_topic:=/firefly2/rotor_speeds -->
 <launch>
   <arg name="mav_name" default="firefly1"/>
-  <arg name="role" default="slave" doc="master or slave"/>
+  <arg name="role" default="slave" doc="master, slave or leash (config/admittance/ROLE.yaml)"/>
   <arg name="odometry_topic" default="odometry" doc="nav_msgs/Odometry of the state estimator (twist in the body frame)"/>
   <arg name="rotor_speeds_topic" default="rotor_speeds" doc="passive_force_control/RotorSpeeds from the autopilot driver"/>
   <arg name="command_topic" default="command/attitude_thrust" doc="passive_force_control/AttitudeThrust to the autopilot driver"/>
   <arg name="vehicle_config" default="$(find passive_force_control)/config/firefly.yaml"/>
   <arg name="num_worker_threads" default="2" doc="the manager's worker threads (docs/performance.md)"/>
-  <arg name="admittance_config" default="$(find passive_force_control)/config/admittance_$(arg role).yaml"/>
+  <arg name="estimator" default="vi" doc="the vehicle's state-estimate sensor: vi or mocap (ForceEstimator overlay)"/>
 
   <param name="use_sim_time" value="false"/>
   <include file="$(find passive_force_control)/launch/vehicle.launch">
@@ -23,7 +23,7 @@
     <arg name="rotor_speeds_topic" value="$(arg rotor_speeds_topic)"/>
     <arg name="command_topic" value="$(arg command_topic)"/>
     <arg name="vehicle_config" value="$(arg vehicle_config)"/>
-    <arg name="admittance_config" value="$(arg admittance_config)"/>
+    <arg name="estimator" value="$(arg estimator)"/>
     <arg name="num_worker_threads" value="$(arg num_worker_threads)"/>
   </include>
 </launch>

@@ -45,6 +45,7 @@
   <include file="$(find passive_force_control)/launch/vehicle.launch">
     <arg name="mav_name" value="$(arg mav_name)"/>
     <arg name="role" value="master"/>
+    <arg name="estimator" value="$(arg estimator)"/>
     <arg name="with_admittance" value="false"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
   </include>

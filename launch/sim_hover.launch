@@ -54,6 +54,7 @@
     <arg name="mav_name" value="$(arg mav_name)"/>
     <arg name="role" value="master"/>
     <arg name="with_admittance" value="false"/>
+    <arg name="estimator" value="$(arg estimator)"/>
     <arg name="with_estimator" value="$(arg with_estimator)"/>
     <arg name="mpc_disturbance_source" value="$(arg disturbance)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>

@@ -13,10 +13,6 @@
   <arg name="rviz" default="false"/>
   <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 4.0)" doc="lockstep pacing (results do not depend on it); above ~5 the bag recorder drops messages"/>
   <arg name="world_config" default="$(find passive_force_control)/config/scenes/landing_pad.yaml"/>
-  <arg name="admittance_config" default="$(find passive_force_control)/config/scenarios/admittance_landing.yaml" doc="F_bar and T_landing (landing.force_threshold, landing.duration)"/>
-  <arg name="estimator_config" default="$(eval find('passive_force_control') + ('/config/scenarios/force_estimator_mocap.yaml' if arg('estimator') == 'mocap' else '/config/force_estimator.yaml'))" doc="ForceEstimator YAML: its measurement noise is the stand-in's"/>
-  <arg name="disturbance_source" default="external_wrench" doc="LinearMpc offset-free source: external_wrench (the estimator's: the ground reaction is compensated, so the vehicle settles onto the floor) | observer | none"/>
-  <arg name="mpc_config" default="$(find passive_force_control)/config/scenarios/linear_mpc_landing.yaml" doc="LinearMpc YAML (flight volume below the floor for the landing reference)"/>
   <arg name="scenario_config" default="$(find passive_force_control)/config/scenarios/landing.yaml"/>
   <arg name="descent_speed" default="0.3" doc="m/s"/>
   <arg name="landing_target_z" default="-0.3" doc="m, end of the descent (below the floor)"/>
@@ -47,10 +43,7 @@
   <include file="$(find passive_force_control)/launch/vehicle.launch">
     <arg name="mav_name" value="$(arg mav_name)"/>
     <arg name="role" value="slave"/>
-    <arg name="admittance_config" value="$(arg admittance_config)"/>
-    <arg name="estimator_config" value="$(arg estimator_config)"/>
-    <arg name="mpc_config" value="$(arg mpc_config)"/>
-    <arg name="mpc_disturbance_source" value="$(arg disturbance_source)"/>
+    <arg name="estimator" value="$(arg estimator)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
   </include>
 
@@ -67,7 +60,8 @@
     <rosparam command="load" file="$(arg scenario_config)"/>
     <param name="descent_speed" value="$(arg descent_speed)"/>
     <param name="landing_target_z" value="$(arg landing_target_z)"/>
-    <param name="admittance_config" value="$(arg admittance_config)"/>
+    <!-- F_bar and T_landing: the landing block of the one admittance base file. -->
+    <param name="admittance_config" value="$(find passive_force_control)/config/admittance.yaml"/>
     <param name="out_dir" value="$(arg out_dir)"/>
     <param name="mav_name" value="$(arg mav_name)"/>
   </node>

@@ -15,17 +15,11 @@
   <arg name="rviz" default="false"/>
   <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 5.0)" doc="pacing of the lockstep world; 0: as fast as it goes (results are the same, lockstep)"/>
   <arg name="world_config" default="$(find passive_force_control)/config/scenes/leash_drag.yaml"/>
-  <arg name="admittance_config" default="$(find passive_force_control)/config/admittance_leash.yaml"/>
   <arg name="hover_position" default="[0.0, 0.0, 1.6]" doc="desired pose of the vehicle (world, m)"/>
   <arg name="observe_after_release" default="30.0" doc="s after the release over which drift is measured"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7671?ttl=0" doc="own port: runs in parallel with other scenarios"/>
   <arg name="shutdown_at_end" default="true" doc="false: the driver's end does not end the launch (rostest)"/>
   <arg name="mav_name" default="firefly1"/>
-  <!-- The MPC's offset-free observer (time constant 0.5 s) takes the leash tension for a
-       disturbance and rejects it: the vehicle then fights the very pull the admittance complies
-       with (measured, VI seed 1: 62 N peak tension instead of 7 N, the drag ends 0.48 m off). A compliant vehicle
-       wants a plain position loop; the admittance's calibration removes constant offsets. -->
-  <arg name="mpc_disturbance_source" default="none" doc="none, observer or external_wrench; empty: config/linear_mpc.yaml"/>
 
   <!-- Model mismatch and scene overrides (world.launch; empty keeps the scene's): sweeps vary these. -->
   <arg name="mismatch" default=""/>
@@ -51,9 +45,10 @@
 
   <include file="$(find passive_force_control)/launch/vehicle.launch">
     <arg name="mav_name" value="$(arg mav_name)"/>
-    <arg name="role" value="slave"/>
-    <arg name="admittance_config" value="$(arg admittance_config)"/>
-    <arg name="mpc_disturbance_source" value="$(arg mpc_disturbance_source)"/>
+    <!-- The default stack with the leash role; the MPC's observer stays on: while the admittance
+         is engaged the MPC takes its force as known (docs/control_design.md). -->
+    <arg name="role" value="leash"/>
+    <arg name="estimator" value="$(arg estimator)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
   </include>
 

@@ -10,8 +10,6 @@
   <arg name="estimator" default="vi" doc="state-estimate stand-in: vi (paper) or mocap"/>
   <arg name="scenario_config" default="$(find passive_force_control)/config/scenarios/transport.yaml"/>
   <arg name="world_config" default="$(find passive_force_control)/config/scenes/transport.yaml"/>
-  <arg name="master_admittance_config" default="$(find passive_force_control)/config/admittance_master.yaml"/>
-  <arg name="slave_admittance_config" default="$(find passive_force_control)/config/admittance_slave.yaml"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
   <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 4.0)"
        doc="lockstep pacing: results do not depend on it; 0 = as fast as possible (the bag recorder may then drop messages on a loaded machine)"/>
@@ -59,14 +57,14 @@
     <arg name="mav_name" value="firefly1"/>
     <arg name="record_bag" value="$(eval out_dir + '/firefly1.bag' if flight_recorder else '')"/>
     <arg name="role" value="master"/>
-    <arg name="admittance_config" value="$(arg master_admittance_config)"/>
+    <arg name="estimator" value="$(arg estimator)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
   </include>
   <include file="$(find passive_force_control)/launch/vehicle.launch">
     <arg name="mav_name" value="firefly2"/>
     <arg name="record_bag" value="$(eval out_dir + '/firefly2.bag' if flight_recorder else '')"/>
     <arg name="role" value="slave"/>
-    <arg name="admittance_config" value="$(arg slave_admittance_config)"/>
+    <arg name="estimator" value="$(arg estimator)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
   </include>
 
@@ -84,7 +82,8 @@
   <node pkg="passive_force_control" type="scenario_transport.py" name="transport_driver"
         output="screen" required="$(arg driver_required)">
     <param name="config" value="$(arg scenario_config)"/>
-    <param name="slave_admittance_config" value="$(arg slave_admittance_config)"/>
+    <!-- k_z of the slave: the one admittance base file (the slave overlay does not change it). -->
+    <param name="slave_admittance_config" value="$(find passive_force_control)/config/admittance.yaml"/>
     <param name="out_dir" value="$(arg out_dir)"/>
   </node>
 </launch>

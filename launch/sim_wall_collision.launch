@@ -13,8 +13,6 @@
   <arg name="rviz" default="false"/>
   <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 4.0)" doc="lockstep pacing (results do not depend on it); above ~5 the bag recorder drops messages"/>
   <arg name="world_config" default="$(find passive_force_control)/config/scenes/wall_runup.yaml"/>
-  <arg name="admittance_config" default="$(find passive_force_control)/config/scenarios/admittance_wall.yaml" doc="collision threshold and the pre-stored safe position"/>
-  <arg name="estimator_config" default="$(eval find('passive_force_control') + ('/config/scenarios/force_estimator_mocap.yaml' if arg('estimator') == 'mocap' else '/config/force_estimator.yaml'))" doc="ForceEstimator YAML: its measurement noise is the stand-in's (mocap: config/scenarios/force_estimator_mocap.yaml)"/>
   <arg name="scenario_config" default="$(find passive_force_control)/config/scenarios/wall_collision.yaml"/>
   <arg name="approach_speed" default="1.2" doc="m/s toward the wall"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7693?ttl=0" doc="own port: runs in parallel with other scenarios"/>
@@ -43,9 +41,10 @@
 
   <include file="$(find passive_force_control)/launch/vehicle.launch">
     <arg name="mav_name" value="$(arg mav_name)"/>
-    <arg name="role" value="slave"/>
-    <arg name="admittance_config" value="$(arg admittance_config)"/>
-    <arg name="estimator_config" value="$(arg estimator_config)"/>
+    <!-- The vehicle flies its trajectory as if alone (the master role: every axis disabled) with
+         the one collision block of config/admittance.yaml. -->
+    <arg name="role" value="master"/>
+    <arg name="estimator" value="$(arg estimator)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
   </include>
 

@@ -1,18 +1,22 @@
 <!-- One vehicle's stack in one nodelet manager: HardwareBridge (LCM link to the MuJoCo world or
      a real driver), ForceEstimator, AdmittanceController, LinearMpc. Zero-copy between them.
-     roslaunch passive_force_control vehicle.launch mav_name:=firefly1 role:=slave -->
+     roslaunch passive_force_control vehicle.launch mav_name:=firefly1 role:=slave estimator:=vi
+     One configuration per vehicle: the args choose the admittance role and the state-estimate
+     sensor; the files are the same base + overlays in every scenario (docs/parameters.md). -->
 <launch>
   <arg name="mav_name" default="firefly1"/>
-  <arg name="role" default="slave" doc="master (admittance off, tracks its trajectory) or slave"/>
+  <arg name="role" default="slave" doc="admittance role overlay: master (axes off, tracks its trajectory), slave or leash"/>
+  <arg name="estimator" default="vi" doc="state-estimate sensor overlay of the ForceEstimator: vi or mocap"/>
   <arg name="vehicle_config" default="$(find passive_force_control)/config/firefly.yaml"/>
   <arg name="with_bridge" default="true" doc="false on a real vehicle whose driver publishes odometry/rotor_speeds"/>
   <arg name="with_estimator" default="true"/>
   <arg name="with_admittance" default="true"/>
   <arg name="with_mpc" default="true"/>
-  <arg name="admittance_config" default="$(find passive_force_control)/config/admittance_$(arg role).yaml"/>
-  <arg name="estimator_config" default="$(find passive_force_control)/config/force_estimator.yaml"/>
-  <arg name="mpc_config" default="$(find passive_force_control)/config/linear_mpc.yaml"/>
-  <arg name="mpc_disturbance_source" default="" doc="none | observer | external_wrench; empty: the mpc_config's"/>
+  <arg name="config_dir" default="$(find passive_force_control)/config"/>
+  <arg name="admittance_config" value="$(arg config_dir)/admittance.yaml $(arg config_dir)/admittance/$(arg role).yaml"/>
+  <arg name="estimator_config" value="$(arg config_dir)/force_estimator.yaml $(arg config_dir)/estimator/$(arg estimator).yaml"/>
+  <arg name="mpc_config" value="$(arg config_dir)/linear_mpc.yaml"/>
+  <arg name="mpc_disturbance_source" default="" doc="expert comparison knob (sim_hover): none | observer | external_wrench; empty (every scenario): the YAML's"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
   <arg name="manager" default="$(arg mav_name)_manager"/>
   <arg name="num_worker_threads" default="2" doc="the manager's worker threads (docs/performance.md)"/>
@@ -56,6 +60,7 @@
       <arg name="mav_name" value="$(arg mav_name)"/>
       <arg name="vehicle_config" value="$(arg vehicle_config)"/>
       <arg name="mpc_config" value="$(arg mpc_config)"/>
+      <arg name="admittance_config" value="$(eval arg('admittance_config') if arg('with_admittance') else '')"/>
       <arg name="disturbance_source" value="$(arg mpc_disturbance_source)"/>
     </include>
   </group>

@@ -5,10 +5,10 @@
 <launch>
   <arg name="manager"/>
   <arg name="mav_name"/>
-  <arg name="admittance_config" default="$(find passive_force_control)/config/admittance_slave.yaml"/>
+  <arg name="admittance_config" default="$(find passive_force_control)/config/admittance.yaml $(find passive_force_control)/config/admittance/slave.yaml" doc="base + role overlay (space-separated)"/>
   <node pkg="nodelet" type="nodelet" name="admittance_controller"
         args="load passive_force_control/AdmittanceController $(arg manager)" output="screen">
-    <param name="config_file" value="$(arg admittance_config)"/>
+    <param name="config_files" value="$(arg admittance_config)"/>
     <param name="mav_name" value="$(arg mav_name)"/>
   </node>
 </launch>

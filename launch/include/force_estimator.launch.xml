@@ -6,11 +6,11 @@
   <arg name="manager"/>
   <arg name="mav_name"/>
   <arg name="vehicle_config" default="$(find passive_force_control)/config/firefly.yaml"/>
-  <arg name="estimator_config" default="$(find passive_force_control)/config/force_estimator.yaml"/>
+  <arg name="estimator_config" default="$(find passive_force_control)/config/force_estimator.yaml $(find passive_force_control)/config/estimator/vi.yaml" doc="base + sensor overlay (space-separated)"/>
   <arg name="publish_debug_addresses" default="false" doc="publish ~debug/external_wrench_address (zero-copy test)"/>
   <node pkg="nodelet" type="nodelet" name="force_estimator"
         args="load passive_force_control/ForceEstimator $(arg manager)" output="screen">
-    <param name="config_file" value="$(arg estimator_config)"/>
+    <param name="config_files" value="$(arg estimator_config)"/>
     <param name="vehicle_config" value="$(arg vehicle_config)"/>
     <param name="mav_name" value="$(arg mav_name)"/>
     <param name="body_frame" value="$(arg mav_name)/base_link"/>

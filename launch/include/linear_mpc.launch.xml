@@ -7,9 +7,11 @@
   <arg name="vehicle_config" default="$(find passive_force_control)/config/firefly.yaml"/>
   <arg name="mpc_config" default="$(find passive_force_control)/config/linear_mpc.yaml"/>
   <arg name="disturbance_source" default="" doc="none | observer | external_wrench; empty: the YAML's"/>
+  <arg name="admittance_config" default="" doc="the admittance controller's config files (space-separated): the MPC predicts its compliant reference; empty: no admittance"/>
   <node pkg="nodelet" type="nodelet" name="linear_mpc"
         args="load passive_force_control/LinearMpc $(arg manager)" output="screen">
-    <param name="config_file" value="$(arg mpc_config)"/>
+    <param name="config_files" value="$(arg mpc_config)"/>
+    <param if="$(eval admittance_config != '')" name="admittance_config_files" value="$(arg admittance_config)"/>
     <param name="vehicle_config" value="$(arg vehicle_config)"/>
     <param name="mav_name" value="$(arg mav_name)"/>
     <param if="$(eval disturbance_source != '')" name="disturbance_source" value="$(arg disturbance_source)"/>

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include <unsupported/Eigen/MatrixFunctions>
+
 #include "passive_force_control/model/quaternion_utils.h"
 
 namespace passive_force_control::mpc {
@@ -34,6 +36,17 @@ MpcStateMatrix solveDare(const MpcStateMatrix& a, const MpcInputMatrix& b, const
 }
 
 }  // namespace
+
+void AdmittanceCoupling::readModel(const ParameterReader& root) {
+  const ParameterReader axes = root.child("admittance").child("axes");
+  const char* names[3] = {"x", "y", "z"};
+  for (int i = 0; i < 3; ++i) {
+    const ParameterReader a = axes.child(names[i]);
+    virtual_mass[i] = a.positive("virtual_mass");
+    damping[i] = a.nonNegative("damping");
+    stiffness[i] = a.nonNegative("stiffness");
+  }
+}
 
 LinearMpc::LinearMpc(const LinearMpcParameters& params, std::unique_ptr<LinearMpcQpSolver> solver)
     : params_(params),
@@ -117,6 +130,9 @@ void LinearMpc::buildCondensedProblem() {
   hessian_times_inputs_ = Eigen::VectorXd::Zero(nu);
   for (int j = 0; j < n_; ++j) inputs_[kNu * j + kThrust] = params_.hoverThrust();
   predicted_world_.assign(n_ + 1, Eigen::Vector3d::Zero());
+  admittance_shift_.assign(n_ + 1, Eigen::Vector3d::Zero());
+  admittance_rate_.assign(n_ + 1, Eigen::Vector3d::Zero());
+  admittance_accel_.assign(n_ + 1, Eigen::Vector3d::Zero());
 }
 
 bool LinearMpc::setReference(const MpcReferencePoint& hold) {
@@ -142,6 +158,62 @@ void LinearMpc::setMeasuredForce(const Eigen::Vector3d& force_world, double time
   measured_force_time_ = time;
 }
 
+bool LinearMpc::setAdmittanceState(const AdmittanceCoupling& state) {
+  if (!state.force_offset.allFinite() || !state.offset_rate.allFinite() ||
+      !std::isfinite(state.time)) {
+    return false;
+  }
+  if (!state.offset.allFinite() || !state.admitted_force.allFinite() ||
+      !state.virtual_mass.allFinite() || !state.damping.allFinite() ||
+      !state.stiffness.allFinite() || (state.damping.array() < 0.0).any() ||
+      (state.stiffness.array() < 0.0).any()) {
+    return false;
+  }
+  admittance_ = state;
+  for (int i = 0; i < 3; ++i) admittance_mask_[i] = state.axis_enabled[i] ? 1.0 : 0.0;
+  has_admittance_ = true;
+  Eigen::Matrix3d model;
+  model << state.virtual_mass, state.damping, state.stiffness;
+  if (model != admittance_model_) {
+    // Exact zero-order hold of each axis: exp([[0 1 0]; [-k/m -c/m 1/m]; [0 0 0]] dt).
+    admittance_model_ = model;
+    for (int i = 0; i < 3; ++i) {
+      const double m = state.virtual_mass[i];
+      admittance_predicts_[i] = m > 0.0;
+      if (!admittance_predicts_[i]) continue;
+      Eigen::Matrix3d c = Eigen::Matrix3d::Zero();
+      c(0, 1) = 1.0;
+      c(1, 0) = -state.stiffness[i] / m;
+      c(1, 1) = -state.damping[i] / m;
+      c(1, 2) = 1.0 / m;
+      const Eigen::Matrix3d d = (c * params_.prediction_dt).exp();
+      admittance_a_[i] = d.topLeftCorner<2, 2>();
+      admittance_b_[i] = d.topRightCorner<2, 1>();
+    }
+  }
+  return true;
+}
+
+void LinearMpc::predictAdmittance() {
+  // The admittance's own prediction of its reference under the current force (held), relative
+  // to the reference now: what a compliant reference does next, so the MPC does not lag it.
+  for (int i = 0; i < 3; ++i) {
+    Eigen::Vector2d x(admittance_.offset[i], admittance_.offset_rate[i]);
+    const double e0 = x[0];
+    for (int k = 0; k <= n_; ++k) {
+      const bool on = admittance_mask_[i] > 0.0 && admittance_predicts_[i];
+      admittance_shift_[k][i] = on ? x[0] - e0 : 0.0;
+      admittance_rate_[k][i] = on ? x[1] : 0.0;
+      admittance_accel_[k][i] =
+          on ? (admittance_.admitted_force[i] - admittance_.damping[i] * x[1] -
+                admittance_.stiffness[i] * x[0]) /
+                   admittance_.virtual_mass[i]
+             : 0.0;
+      if (on) x = admittance_a_[i] * x + admittance_b_[i] * admittance_.admitted_force[i];
+    }
+  }
+}
+
 void LinearMpc::reset() {
   observer_.reset();
   attitude_bias_.setZero();
@@ -149,6 +221,8 @@ void LinearMpc::reset() {
   solver_->resetWarmStart();
   previous_input_ << 0.0, 0.0, params_.hoverThrust();
   disturbance_world_.setZero();
+  known_split_ = KnownSplit();
+  known_accel_.setZero();
 }
 
 MpcState LinearMpc::headingState(const model::RigidBodyState& state, double* yaw_out) {
@@ -160,23 +234,47 @@ MpcState LinearMpc::headingState(const model::RigidBodyState& state, double* yaw
   return x;
 }
 
-Eigen::Vector3d LinearMpc::knownDisturbance(double time) const {
-  if (params_.disturbance_source != DisturbanceSource::kExternal) return Eigen::Vector3d::Zero();
-  const double age = time - measured_force_time_;
-  if (age < -params_.external_wrench_timeout || age > params_.external_wrench_timeout) {
-    return Eigen::Vector3d::Zero();  // stale wrench: the observer alone carries the offset
+LinearMpc::KnownSplit LinearMpc::knownSplit(double time) const {
+  KnownSplit split;
+  const auto fresh = [&](double stamp) {
+    const double age = time - stamp;
+    return age >= -params_.external_wrench_timeout && age <= params_.external_wrench_timeout;
+  };
+  if (!fresh(measured_force_time_)) return split;  // stale wrench: the observer carries it all
+  if (params_.disturbance_source == DisturbanceSource::kExternal) {
+    split.active = true;
+    split.mask.setOnes();
+  } else if (params_.disturbance_source == DisturbanceSource::kObserver &&
+             params_.admittance_known_force && has_admittance_ && admittance_.engaged &&
+             fresh(admittance_.time)) {
+    // The force the admittance complies with: compensated by the MPC as a known input, so the
+    // vehicle tracks the admittance reference and compliance comes from that reference alone.
+    split.active = admittance_mask_.any();
+    split.mask = admittance_mask_;
+    split.offset = admittance_.force_offset;
   }
-  return measured_force_ / params_.mass;
+  return split;
 }
 
 void LinearMpc::estimateDisturbance(const MpcState& x0, const Eigen::Vector3d& velocity,
                                     double time) {
   if (params_.disturbance_source == DisturbanceSource::kNone) {
     disturbance_world_.setZero();
+    known_accel_.setZero();
     attitude_bias_.setZero();
     return;
   }
   observer_.correct(time, velocity);
+  // Bumpless transfer: when the known part changes its structure (engaged, axes, offset,
+  // staleness), what it stops or starts covering moves into or out of the observer, so the
+  // total disturbance is continuous; the observer then converges to the new remainder.
+  const KnownSplit split = knownSplit(time);
+  if (!(split == known_split_)) {
+    observer_.shift(known_split_.accel(measured_force_, params_.mass) -
+                    split.accel(measured_force_, params_.mass));
+    known_split_ = split;
+  }
+  known_accel_ = split.accel(measured_force_, params_.mass);
   // Input bias of the attitude loop (e.g. its true gain differs from the identified one): the
   // residual of the first-order model over the last control interval, phi = a phi_prev +
   // b (u_prev + bias), low-passed. Without it a gain error leaves a steady position offset
@@ -195,7 +293,7 @@ void LinearMpc::estimateDisturbance(const MpcState& x0, const Eigen::Vector3d& v
     attitude_bias_ =
         attitude_bias_.cwiseMax(-params_.max_attitude_bias).cwiseMin(params_.max_attitude_bias);
   }
-  disturbance_world_ = (knownDisturbance(time) + observer_.estimate())
+  disturbance_world_ = (known_accel_ + observer_.estimate())
                            .cwiseMax(-params_.max_disturbance_accel)
                            .cwiseMin(params_.max_disturbance_accel);
 }
@@ -214,7 +312,7 @@ void LinearMpc::predictDisturbance(const MpcState& x0, double yaw, const MpcInpu
   accel_heading << params_.gravity * x0[kPitch], -params_.gravity * x0[kRoll],
       u[kThrust] / params_.mass - params_.gravity;
   accel_heading -= params_.linear_drag.cwiseProduct(x0.segment<3>(kVelocity));
-  observer_.predict(to_world * accel_heading + knownDisturbance(time));
+  observer_.predict(to_world * accel_heading + known_accel_);
 }
 
 void LinearMpc::fillReferences(double time, double yaw) {
@@ -223,11 +321,20 @@ void LinearMpc::fillReferences(double time, double yaw) {
   const double g = params_.gravity;
   const double max_roll_angle = params_.max_roll * params_.roll.gain;
   const double max_pitch_angle = params_.max_pitch * params_.pitch.gain;
+  // While the admittance moves the reference (its force known), the reference follows the
+  // admittance's model over the horizon (the pose stream carries no velocity).
+  const bool compliant =
+      known_split_.active && params_.disturbance_source == DisturbanceSource::kObserver;
+  if (compliant) predictAdmittance();
   for (int k = 0; k <= n_; ++k) {
     const MpcReferencePoint r = reference_.sample(time + k * params_.prediction_dt);
-    const Eigen::Vector3d p = to_heading * r.position;
-    const Eigen::Vector3d v = to_heading * r.velocity;
-    const Eigen::Vector3d a = to_heading * r.acceleration;
+    const Eigen::Vector3d p =
+        to_heading * (compliant ? Eigen::Vector3d(r.position + admittance_shift_[k]) : r.position);
+    const Eigen::Vector3d v =
+        to_heading * (compliant ? Eigen::Vector3d(r.velocity + admittance_rate_[k]) : r.velocity);
+    const Eigen::Vector3d a =
+        to_heading *
+        (compliant ? Eigen::Vector3d(r.acceleration + admittance_accel_[k]) : r.acceleration);
     // Steady-state input that makes the reference acceleration against drag and disturbance.
     const Eigen::Vector3d need = a + params_.linear_drag.cwiseProduct(v) - d;
     const double pitch = std::clamp(need.x() / g, -max_pitch_angle, max_pitch_angle);

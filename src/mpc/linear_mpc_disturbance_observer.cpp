@@ -28,6 +28,11 @@ void MpcDisturbanceObserver::correct(double time, const Eigen::Vector3d& velocit
   has_model_ = false;
 }
 
+void MpcDisturbanceObserver::shift(const Eigen::Vector3d& delta) {
+  if (!delta.allFinite()) return;
+  estimate_ = (estimate_ + delta).cwiseMax(-max_accel_).cwiseMin(max_accel_);
+}
+
 void MpcDisturbanceObserver::predict(const Eigen::Vector3d& model_accel) {
   if (!model_accel.allFinite() || !has_previous_) return;
   previous_model_accel_ = model_accel;

@@ -161,6 +161,10 @@ LinearMpcParameters LinearMpcParameters::fromYaml(const ParameterReader& root,
       p.observer_time_constant = d.positive("observer_time_constant", p.observer_time_constant);
       p.max_disturbance_accel = d.positive("max_acceleration", p.max_disturbance_accel);
       p.external_wrench_timeout = d.positive("external_wrench_timeout", p.external_wrench_timeout);
+      p.attitude_bias_time_constant =
+          d.positive("attitude_bias_time_constant", p.attitude_bias_time_constant);
+      p.max_attitude_bias = d.positive("max_attitude_bias", p.max_attitude_bias);
+      p.admittance_known_force = d.boolean("admittance_known_force", p.admittance_known_force);
     }
     p.solver = parseSolverType(r.text("solver", "qpoases"), r.fullKey("solver"));
     p.warm_start = r.boolean("warm_start", p.warm_start);

@@ -15,8 +15,11 @@
 #include <memory>
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
+#include <sstream>
 #include <string>
+#include <vector>
 
+#include "passive_force_control/AdmittanceStatus.h"
 #include "passive_force_control/AttitudeThrust.h"
 #include "passive_force_control/model/parameter_error.h"
 #include "passive_force_control/mpc/linear_mpc_supervisor.h"
@@ -68,6 +71,15 @@ class LinearMpcNodelet : public nodelet::Nodelet {
         safety = mpc::LinearMpcSafetyParameters::fromYaml(config.reader());
       }
       applyPrivateOverrides(pnh, &params, &safety);
+      // The admittance controller's axes (the same files it loads): the MPC predicts its
+      // compliant reference with them (docs/control_design.md).
+      std::string admittance_files;
+      if (pnh.getParam("admittance_config_files", admittance_files)) {
+        std::stringstream list(admittance_files);
+        std::vector<std::string> files;
+        for (std::string f; list >> f;) files.push_back(f);
+        admittance_.readModel(LayeredConfig::fromFiles(files).reader());
+      }
       supervisor_ = std::make_unique<mpc::LinearMpcSupervisor>(params, safety);
     } catch (const ParameterError& e) {
       NODELET_ERROR("linear MPC %s: configuration refused (%s): %s", mav_.c_str(), describe.c_str(),
@@ -83,8 +95,14 @@ class LinearMpcNodelet : public nodelet::Nodelet {
     reference_sub_ = nh.subscribe("reference", 10, &LinearMpcNodelet::onReference, this);
     trajectory_sub_ =
         nh.subscribe("reference_trajectory", 10, &LinearMpcNodelet::onTrajectory, this);
-    if (params.disturbance_source == mpc::DisturbanceSource::kExternal) {
+    // The estimator's wrench and the admittance's state (in-process, zero-copy): the observer
+    // source takes the admitted force as known while engaged (docs/control_design.md).
+    if (params.disturbance_source != mpc::DisturbanceSource::kNone) {
       wrench_sub_ = nh.subscribe("external_wrench", 10, &LinearMpcNodelet::onWrench, this);
+    }
+    if (params.disturbance_source == mpc::DisturbanceSource::kObserver &&
+        params.admittance_known_force) {
+      admittance_sub_ = nh.subscribe("status", 10, &LinearMpcNodelet::onAdmittanceStatus, this);
     }
     watchdog_ = nh.createTimer(ros::Duration(1.0 / supervisor_->safety().failsafe_rate),
                                &LinearMpcNodelet::onWatchdog, this);
@@ -182,6 +200,27 @@ class LinearMpcNodelet : public nodelet::Nodelet {
       return;
     }
     supervisor_->mpc().setMeasuredForce(force, msg->header.stamp.toSec());
+  }
+
+  void onAdmittanceStatus(const AdmittanceStatusConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    mpc::AdmittanceCoupling state = admittance_;  // its axis model
+    state.engaged = msg->state == AdmittanceStatus::ENGAGED;
+    for (int i = 0; i < 3; ++i) {
+      state.axis_enabled[i] = msg->axis_enabled[i];
+      state.force_offset[i] = msg->wrench_offset[i];
+      state.offset[i] = msg->offset[i];
+      state.offset_rate[i] = msg->offset_rate[i];
+      state.admitted_force[i] = msg->admitted_wrench[i];
+    }
+    state.time = msg->header.stamp.toSec();
+    if (msg->header.stamp.isZero() || !supervisor_->mpc().setAdmittanceState(state)) {
+      supervisor_->countRejectedWrench("admittance status not finite or unstamped");
+      NODELET_WARN_THROTTLE(kThrottle,
+                            "%s: admittance status refused (NaN/Inf offset or zero stamp); the "
+                            "observer carries the whole force",
+                            mav_.c_str());
+    }
   }
 
   void onOdometry(const nav_msgs::OdometryConstPtr& msg) {
@@ -284,15 +323,18 @@ class LinearMpcNodelet : public nodelet::Nodelet {
     stat.add("last_rejection", c.last_rejection);
     const Eigen::Vector3d& d = mpc.disturbance();
     stat.addf("disturbance_accel", "%.3f %.3f %.3f", d.x(), d.y(), d.z());
+    const Eigen::Vector3d& known = mpc.knownDisturbance();
+    stat.addf("known_disturbance_accel", "%.3f %.3f %.3f", known.x(), known.y(), known.z());
   }
 
   std::mutex mutex_;
   std::string world_frame_, mav_;
   std::string command_frame_;  // mav_ + "/base_link", built once (not per command)
   std::unique_ptr<mpc::LinearMpcSupervisor> supervisor_;
+  mpc::AdmittanceCoupling admittance_;  // its axis model (~admittance_config_files)
   mpc::MpcReferenceTrajectory trajectory_;  // conversion buffer, reused
   ros::Publisher command_pub_, path_pub_;
-  ros::Subscriber odometry_sub_, reference_sub_, trajectory_sub_, wrench_sub_;
+  ros::Subscriber odometry_sub_, reference_sub_, trajectory_sub_, wrench_sub_, admittance_sub_;
   ros::Timer watchdog_;
   std::unique_ptr<nodelet_support::ComponentDiagnostics> diagnostics_;
 };

@@ -6,12 +6,21 @@
 
 #include "admittance_test_utils.h"
 #include "passive_force_control/admittance/admittance_parameters.h"
+#include "passive_force_control/model/layered_config.h"
 
 using namespace passive_force_control;
 using namespace passive_force_control::admittance;
 
 namespace {
-const std::string kSlave = test::kSourceDir + "/config/admittance_slave.yaml";
+const std::string kSlave = test::kSourceDir + "/config/admittance.yaml";  // base = slave's axes
+
+// The shipped base + role overlay (config/admittance/ROLE.yaml), as vehicle.launch loads them.
+AdmittanceParameters role(const std::string& name) {
+  return AdmittanceParameters::fromYaml(
+      LayeredConfig::fromFiles(
+          {kSlave, test::kSourceDir + "/config/admittance/" + name + ".yaml"})
+          .reader());
+}
 
 // Loads the slave config, applies `edit` to its admittance mapping, expects an error on `key`.
 void expectKeyError(const std::string& key, const std::function<void(YAML::Node&)>& edit) {
@@ -31,22 +40,20 @@ const double kNaN = std::numeric_limits<double>::quiet_NaN();
 }  // namespace
 
 TEST(AdmittanceParameters, ShippedConfigsLoad) {
-  const AdmittanceParameters slave = AdmittanceParameters::fromYamlFile(kSlave);
+  const AdmittanceParameters slave = role("slave");
   EXPECT_EQ(slave.axes[kAxisX].stiffness, 0.0);
   EXPECT_EQ(slave.axes[kAxisY].stiffness, 0.0);
   EXPECT_EQ(slave.axes[kAxisZ].stiffness, 10.0);  // paper VI-E
   EXPECT_TRUE(slave.axes[kAxisX].enabled);
   EXPECT_EQ(slave.control_rate, 100.0);
 
-  const AdmittanceParameters leash =
-      AdmittanceParameters::fromYamlFile(test::kSourceDir + "/config/admittance_leash.yaml");
+  const AdmittanceParameters leash = role("leash");
   for (const auto& a : leash.axes) {
     EXPECT_EQ(a.stiffness, 0.0);  // paper VI-D: full compliance on every axis
     EXPECT_TRUE(a.enabled);
   }
 
-  const AdmittanceParameters master =
-      AdmittanceParameters::fromYamlFile(test::kSourceDir + "/config/admittance_master.yaml");
+  const AdmittanceParameters master = role("master");
   for (const auto& a : master.axes) EXPECT_FALSE(a.enabled);  // flies as if alone
   EXPECT_TRUE(master.collision.enabled);
   EXPECT_TRUE(master.landing.enabled);

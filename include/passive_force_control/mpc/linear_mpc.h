@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <array>
 #include <memory>
 #include <vector>
 
@@ -20,6 +21,27 @@ struct AttitudeThrustCommand {
   double pitch = 0.0;     // rad
   double yaw_rate = 0.0;  // rad/s
   double thrust = 0.0;    // N
+};
+
+/// What the MPC needs of the admittance controller (paper V), world frame.
+struct AdmittanceCoupling {
+  bool engaged = false;                            // its FSM is ENGAGED
+  std::array<bool, 3> axis_enabled{};              // x, y, z may move the reference
+  Eigen::Vector3d force_offset = Eigen::Vector3d::Zero();  // calibrated offset [N]
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();        // e = reference - desired [m]
+  Eigen::Vector3d offset_rate = Eigen::Vector3d::Zero();   // e' [m/s]
+  Eigen::Vector3d admitted_force = Eigen::Vector3d::Zero();  // F it integrates (gated) [N]
+  // Its axes (eq. 25): virtual_mass e'' + damping e' + stiffness e = F. The MPC predicts the
+  // reference over its horizon with this model under the current F; virtual_mass <= 0 on an
+  // axis: no prediction there (the reference is held).
+  Eigen::Vector3d virtual_mass = Eigen::Vector3d::Zero();  // kg
+  Eigen::Vector3d damping = Eigen::Vector3d::Zero();       // N s/m
+  Eigen::Vector3d stiffness = Eigen::Vector3d::Zero();     // N/m
+  double time = 0.0;  // s, on the clock of computeCommand
+
+  /// virtual_mass, damping, stiffness of the x, y, z axes from an admittance configuration
+  /// (`admittance.axes.<x|y|z>`, config/admittance.yaml); ParameterError naming a bad key.
+  void readModel(const ParameterReader& root);
 };
 
 /// Facts about the last computeCommand(), for diagnostics and tests.
@@ -47,8 +69,15 @@ class LinearMpc {
   bool setTrajectory(const MpcReferenceTrajectory& trajectory);
   const MpcReferenceTrajectory& reference() const { return reference_; }
 
-  /// Measured disturbance (external_wrench mode): world-frame force [N] at `time`.
+  /// The force estimator's world-frame external force [N] at `time`: the measured disturbance
+  /// of the external_wrench source, and of the observer source while the admittance is engaged.
   void setMeasuredForce(const Eigen::Vector3d& force_world, double time);
+  /// The admittance controller's state (docs/control_design.md). While it is engaged (and it
+  /// and the force are fresh) the observer source takes the measured force minus the offset on
+  /// the enabled axes as known, its observer estimates only the rest (model error), and the
+  /// reference moves on at the admittance's rate over the horizon; otherwise the observer is
+  /// the full offset-free one. False (and nothing changed) if a value is not finite.
+  bool setAdmittanceState(const AdmittanceCoupling& state);
 
   /// One control step on the state measured at `time` (s): feeds the observer, solves the QP,
   /// returns the command. On solver failure the LQR fallback (saturated) is used and counted.
@@ -61,6 +90,11 @@ class LinearMpc {
   int fallbackCount() const { return fallback_count_; }
   /// Disturbance acceleration currently used, world frame [m/s^2].
   const Eigen::Vector3d& disturbance() const { return disturbance_world_; }
+  /// Its known (measured) part, world frame [m/s^2]; the rest is the observer's.
+  const Eigen::Vector3d& knownDisturbance() const { return known_accel_; }
+  /// True while the measured force is a known disturbance (external_wrench with a fresh
+  /// wrench, or observer with the admittance engaged).
+  bool forceKnown() const { return known_split_.active; }
   /// Estimated input bias of the attitude loop [roll, pitch command, rad].
   const Eigen::Vector2d& attitudeBias() const { return attitude_bias_; }
   /// Predicted positions (world) at t, t + dt, ..., t + N dt of the last solve.
@@ -80,7 +114,20 @@ class LinearMpc {
  private:
   void buildCondensedProblem();
   void fillReferences(double time, double yaw);
-  Eigen::Vector3d knownDisturbance(double time) const;
+  /// Which part of the measured force is known: active, per-axis mask and offset [N].
+  struct KnownSplit {
+    bool active = false;
+    Eigen::Vector3d mask = Eigen::Vector3d::Zero();
+    Eigen::Vector3d offset = Eigen::Vector3d::Zero();
+    bool operator==(const KnownSplit& o) const {
+      return active == o.active && mask == o.mask && offset == o.offset;
+    }
+    Eigen::Vector3d accel(const Eigen::Vector3d& force, double mass) const {
+      return active ? Eigen::Vector3d(mask.cwiseProduct(force - offset) / mass)
+                    : Eigen::Vector3d::Zero();
+    }
+  };
+  KnownSplit knownSplit(double time) const;
   void estimateDisturbance(const MpcState& x0, const Eigen::Vector3d& velocity, double time);
   void predictDisturbance(const MpcState& x0, double yaw, const MpcInput& u, double time);
   MpcInput fallbackInput(const MpcState& x0) const;
@@ -127,6 +174,21 @@ class LinearMpc {
   double bias_time_ = 0.0;
   bool has_bias_sample_ = false;
   double measured_force_time_ = -1e300;
+  AdmittanceCoupling admittance_;
+  Eigen::Vector3d admittance_mask_ = Eigen::Vector3d::Zero();
+  bool has_admittance_ = false;
+  // The admittance axes discretized at prediction_dt (zero-order hold of F): per axis
+  // [e; e'] <- a [e; e'] + b F. Recomputed only when its parameters change.
+  std::array<Eigen::Matrix2d, 3> admittance_a_{};
+  std::array<Eigen::Vector2d, 3> admittance_b_{};
+  std::array<bool, 3> admittance_predicts_{};
+  Eigen::Matrix<double, 3, 3> admittance_model_ = Eigen::Matrix3d::Zero();  // cols M, D, K
+  std::vector<Eigen::Vector3d> admittance_shift_;  // N+1 predicted reference shifts [m]
+  std::vector<Eigen::Vector3d> admittance_rate_;   // N+1 predicted reference rates [m/s]
+  std::vector<Eigen::Vector3d> admittance_accel_;  // N+1 predicted accelerations [m/s^2]
+  void predictAdmittance();
+  KnownSplit known_split_;  // the split of the last step (bumpless transfer on a change)
+  Eigen::Vector3d known_accel_ = Eigen::Vector3d::Zero();
   MpcSolveInfo info_;
   int fallback_count_ = 0;
 };

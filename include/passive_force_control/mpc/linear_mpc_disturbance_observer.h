@@ -20,6 +20,10 @@ class MpcDisturbanceObserver {
   void correct(double time, const Eigen::Vector3d& velocity);
   /// What the model (without this estimate) predicts for the interval that starts now.
   void predict(const Eigen::Vector3d& model_accel);
+  /// Moves `delta` into the estimate (clamped): the bumpless transfer when a part of the
+  /// disturbance becomes known (delta = -known) or stops being known (delta = +known), so the
+  /// total the MPC uses does not jump. Non-finite input is ignored.
+  void shift(const Eigen::Vector3d& delta);
   void reset();
 
   const Eigen::Vector3d& estimate() const { return estimate_; }

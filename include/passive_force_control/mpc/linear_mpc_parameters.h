@@ -62,6 +62,10 @@ struct LinearMpcParameters {
   double external_wrench_timeout = 0.2;      // s, older wrench -> internal observer takes over
   double attitude_bias_time_constant = 1.0;  // s, low-pass of the attitude-loop input bias
   double max_attitude_bias = 0.1;            // rad, clamp of that estimate
+  /// observer source: while the admittance controller is engaged, its calibrated external
+  /// force on its enabled axes is a known disturbance and the observer estimates only the
+  /// remainder (docs/control_design.md). false: the observer absorbs every force.
+  bool admittance_known_force = true;
 
   // Solver.
   MpcSolverType solver = MpcSolverType::kQpOases;

@@ -1,7 +1,11 @@
-# Admittance controller of a transport SLAVE (paper VI-E): compliant in x and y (k = 0), a stiff
-# virtual spring holds the altitude (k_z = 10 N/m), free in yaw. Units: N, m, s; yaw N m, rad.
+# Admittance controller of every vehicle (paper V): the one base file. The role overlays in
+# config/admittance/ (master.yaml, slave.yaml, leash.yaml) hold only their differences; the
+# calibration, landing and collision blocks are written here once. The axes below are the
+# transport SLAVE's (paper VI-E): compliant in x and y (k = 0), a virtual spring holds the
+# altitude (k_z = 10 N/m), free in yaw. Units: N, m, s; yaw N m, rad.
 # e = reference - desired obeys  virtual_mass e'' + damping e' + stiffness e = F  per axis
-# (paper eq. 25-26), discretized exactly at control_rate.
+# (paper eq. 25-26), discretized exactly at control_rate. The MPC reads the same files to
+# predict the compliant reference (docs/control_design.md).
 admittance:
   control_rate: 100.0            # Hz, one step per wrench estimate
   stale_timeout: 0.1             # s, an older wrench freezes the reference (hold)
