@@ -60,6 +60,8 @@ install(TARGETS pfc_linear_mpc pfc_linear_mpc_nodelet
 
 pfc_add_rostest_gtest(test_linear_mpc_nodelet test/mpc/linear_mpc_nodelet.test
   SOURCES test/mpc/test_linear_mpc_nodelet.cpp)
+pfc_add_rostest_gtest(test_linear_mpc_bad_config test/mpc/linear_mpc_bad_config.test
+  SOURCES test/mpc/test_linear_mpc_bad_config.cpp)
 
 # Attitude-model identification from the MuJoCo world (needs the sim component).
 if(TARGET pfc_sim)

@@ -39,7 +39,10 @@ admittance:
     duration: 0.5                # T_landing, s
   collision:                     # paper VI-C
     enabled: true
-    force_threshold: 20.0        # N, |F|
+    # N, |F - offset|, one value for every scenario: above the landing press (estimate <= 11.2 N
+    # while engaged, 0.5 m/s touchdown) and the leash (<= 6.4 N), below what the estimate of a
+    # 1.2 m/s wall impact reaches within 40 ms (14 N; 17.7 N peak), measured (docs/scenarios.md).
+    force_threshold: 13.0
     safe_mode: retreat           # retreat along the force, or 'fixed' (safe_position)
     retreat_distance: 0.8        # m
     safe_position: [0.0, 0.0, 1.0]

@@ -36,10 +36,11 @@ linear_mpc:
   max_solver_iterations: 200
   # Nodelet: safety and I/O.
   odometry_timeout: 0.05     # s, older odometry never reaches the motors
-  # The vehicle's flight volume: references reach 0.5 m below the floor, so that a landing
-  # can be commanded as a descent below the ground (the MPC then presses the vehicle onto the
-  # floor and the ground reaction exceeds the FSM's F_bar, docs/scenarios.md).
-  flight_volume_min: [-20.0, -20.0, -0.5]
+  # The vehicle's flight volume (every scenario): references reach 0.6 m below the floor, so
+  # that a landing can be commanded as a descent below the ground beyond the slave's z
+  # max_deviation (0.5 m): the MPC then presses the vehicle onto the floor and the ground
+  # reaction exceeds the FSM's F_bar (docs/scenarios.md).
+  flight_volume_min: [-20.0, -20.0, -0.6]
   flight_volume_max: [20.0, 20.0, 10.0]
   failsafe_hover_time: 2.0          # s at hover thrust without odometry, then descend
   failsafe_descent_thrust_fraction: 0.95   # of hover thrust while descending

@@ -14,8 +14,8 @@
   <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 4.0)" doc="lockstep pacing (results do not depend on it); above ~5 the bag recorder drops messages"/>
   <arg name="world_config" default="$(find passive_force_control)/config/scenes/landing_pad.yaml"/>
   <arg name="scenario_config" default="$(find passive_force_control)/config/scenarios/landing.yaml"/>
-  <arg name="descent_speed" default="0.3" doc="m/s"/>
-  <arg name="landing_target_z" default="-0.3" doc="m, end of the descent (below the floor)"/>
+  <arg name="descent_speed" default="0.5" doc="m/s"/>
+  <arg name="landing_target_z" default="-0.55" doc="m, end of the descent (below the floor)"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7695?ttl=0" doc="own port: runs in parallel with other scenarios"/>
   <arg name="shutdown_at_end" default="true" doc="false: the driver's end does not end the launch (rostest)"/>
   <arg name="mav_name" default="firefly1"/>
@@ -42,7 +42,9 @@
 
   <include file="$(find passive_force_control)/launch/vehicle.launch">
     <arg name="mav_name" value="$(arg mav_name)"/>
-    <arg name="role" value="slave"/>
+    <!-- A vehicle that lands where it is sent: the master role (every axis disabled, as the
+         master and the wall run fly), the one landing block of config/admittance.yaml. -->
+    <arg name="role" value="master"/>
     <arg name="estimator" value="$(arg estimator)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
   </include>

@@ -1,6 +1,6 @@
 # Collaborative transport (paper VI-E): firefly1 (master) flies the path below as if alone;
 # firefly2 (slave) only knows the shared lift schedule and follows the master through the tube
-# (admittance k_x = k_y = 0, k_z = 10 N/m, config/admittance_slave.yaml). Positions in m, world
+# (admittance k_x = k_y = 0, k_z = 10 N/m, config/admittance.yaml + admittance/slave.yaml). Positions in m, world
 # ENU; path offsets are relative to the master's start. Times in s of sim time.
 transport:
   master: firefly1

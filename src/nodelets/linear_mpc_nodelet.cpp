@@ -74,7 +74,8 @@ class LinearMpcNodelet : public nodelet::Nodelet {
       // The admittance controller's axes (the same files it loads): the MPC predicts its
       // compliant reference with them (docs/control_design.md).
       std::string admittance_files;
-      if (pnh.getParam("admittance_config_files", admittance_files)) {
+      if (privateParam(pnh, "admittance_config_files", "a space-separated list of files",
+                       &admittance_files)) {
         std::stringstream list(admittance_files);
         std::vector<std::string> files;
         for (std::string f; list >> f;) files.push_back(f);
@@ -112,16 +113,27 @@ class LinearMpcNodelet : public nodelet::Nodelet {
                  mpc::toString(params.disturbance_source));
   }
 
-  // The private parameters that predate `~overrides` (validated again by the core).
+  // The private parameters that predate `~overrides` (validated again by the core). A value of
+  // the wrong type is refused, not silently ignored.
+  template <typename T>
+  static bool privateParam(ros::NodeHandle& pnh, const std::string& key, const char* kind,
+                           T* value) {
+    if (!pnh.hasParam(key)) return false;
+    if (!pnh.getParam(key, *value)) throw ParameterError("~" + key, std::string("must be ") + kind);
+    return true;
+  }
+
   static void applyPrivateOverrides(ros::NodeHandle& pnh, mpc::LinearMpcParameters* params,
                                     mpc::LinearMpcSafetyParameters* safety) {
     std::string text;
-    if (pnh.getParam("disturbance_source", text)) {
+    if (privateParam(pnh, "disturbance_source", "a string", &text)) {
       params->disturbance_source = mpc::parseDisturbanceSource(text, "~disturbance_source");
     }
-    if (pnh.getParam("solver", text)) params->solver = mpc::parseSolverType(text, "~solver");
-    pnh.param("odometry_timeout", safety->odometry_timeout, safety->odometry_timeout);
-    pnh.param("failsafe_hover_time", safety->failsafe_hover_time, safety->failsafe_hover_time);
+    if (privateParam(pnh, "solver", "a string", &text)) {
+      params->solver = mpc::parseSolverType(text, "~solver");
+    }
+    privateParam(pnh, "odometry_timeout", "a number", &safety->odometry_timeout);
+    privateParam(pnh, "failsafe_hover_time", "a number", &safety->failsafe_hover_time);
     try {
       params->validate();
       safety->validate();
