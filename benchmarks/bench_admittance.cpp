@@ -10,8 +10,8 @@ using namespace passive_force_control::admittance;
 // FSM + four admittance axes for one control step, engaged, with forces that keep the gates
 // switching (the realistic worst case: every branch runs).
 static void BM_AdmittanceStep(benchmark::State& state) {
-  AdmittanceParameters p = AdmittanceParameters::fromYamlFile(std::string(PFC_SOURCE_DIR) +
-                                                              "/config/admittance.yaml");
+  AdmittanceParameters p =
+      AdmittanceParameters::fromYamlFile(std::string(PFC_SOURCE_DIR) + "/config/admittance.yaml");
   p.calibration.auto_engage = false;
   AdmittanceController c(p);
   AdmittancePose desired;
@@ -41,8 +41,8 @@ BENCHMARK(BM_AdmittanceStep);
 // What the nodelet's core runs per control period: one odometry sample, one wrench sample (time
 // base, desired selection, odometry freshness, one step of the law) and one watchdog tick.
 static void BM_AdmittanceRunnerWrench(benchmark::State& state) {
-  AdmittanceParameters p = AdmittanceParameters::fromYamlFile(std::string(PFC_SOURCE_DIR) +
-                                                              "/config/admittance.yaml");
+  AdmittanceParameters p =
+      AdmittanceParameters::fromYamlFile(std::string(PFC_SOURCE_DIR) + "/config/admittance.yaml");
   p.calibration.auto_engage = false;
   AdmittanceRunner r(p);
   AdmittancePose desired;

@@ -31,6 +31,10 @@ linear_mpc:
     external_wrench_timeout: 0.2  # s, older wrench -> the observer takes over
     attitude_bias_time_constant: 1.0  # s, attitude-loop input bias (absorbs a gain error)
     max_attitude_bias: 0.1            # rad
+    # observer source, while the admittance is engaged: its force (estimate - calibrated offset,
+    # enabled axes) is a known disturbance, the observer estimates only the rest, and the
+    # reference is predicted with the admittance's model (docs/control_design.md).
+    admittance_known_force: true
   solver: qpoases            # qpoases | proxqp (bench_mpc measures both)
   warm_start: true
   max_solver_iterations: 200

@@ -343,7 +343,7 @@ class LinearMpcNodelet : public nodelet::Nodelet {
   std::string world_frame_, mav_;
   std::string command_frame_;  // mav_ + "/base_link", built once (not per command)
   std::unique_ptr<mpc::LinearMpcSupervisor> supervisor_;
-  mpc::AdmittanceCoupling admittance_;  // its axis model (~admittance_config_files)
+  mpc::AdmittanceCoupling admittance_;      // its axis model (~admittance_config_files)
   mpc::MpcReferenceTrajectory trajectory_;  // conversion buffer, reused
   ros::Publisher command_pub_, path_pub_;
   ros::Subscriber odometry_sub_, reference_sub_, trajectory_sub_, wrench_sub_, admittance_sub_;

@@ -17,8 +17,7 @@ const std::string kSlave = test::kSourceDir + "/config/admittance.yaml";  // bas
 // The shipped base + role overlay (config/admittance/ROLE.yaml), as vehicle.launch loads them.
 AdmittanceParameters role(const std::string& name) {
   return AdmittanceParameters::fromYaml(
-      LayeredConfig::fromFiles(
-          {kSlave, test::kSourceDir + "/config/admittance/" + name + ".yaml"})
+      LayeredConfig::fromFiles({kSlave, test::kSourceDir + "/config/admittance/" + name + ".yaml"})
           .reader());
 }
 

@@ -32,20 +32,20 @@ AdmittanceCoupling coupling(bool engaged, const std::array<bool, 3>& axes,
 struct Flight {
   // Admittance (x, y, z the same): virtual mass [kg], damping [N s/m], stiffness [N/m].
   double virtual_mass = 1.5, damping = 3.0, stiffness = 0.0;
-  bool engaged = true;            // the admittance FSM state the MPC is told
-  bool admittance_moves = true;   // false: the admittance is off, the reference stays put
-  bool known_force = true;        // LinearMpcParameters::admittance_known_force
-  double mass_scale = 1.05;       // model error: the true vehicle is 5 % heavier
+  bool engaged = true;           // the admittance FSM state the MPC is told
+  bool admittance_moves = true;  // false: the admittance is off, the reference stays put
+  bool known_force = true;       // LinearMpcParameters::admittance_known_force
+  double mass_scale = 1.05;      // model error: the true vehicle is 5 % heavier
   Eigen::Vector3d pull{2.0, 0.0, 0.0};
-  double pull_start = 4.0;        // s
-  double duration = 20.0;         // s
+  double pull_start = 4.0;  // s
+  double duration = 20.0;   // s
 
   // Outcomes.
   Eigen::Vector3d position = Eigen::Vector3d::Zero();
   Eigen::Vector3d velocity = Eigen::Vector3d::Zero();
   Eigen::Vector3d reference = Eigen::Vector3d::Zero();
-  Eigen::Vector3d known = Eigen::Vector3d::Zero();       // MPC's known part at the end
-  Eigen::Vector3d disturbance = Eigen::Vector3d::Zero(); // MPC's total at the end
+  Eigen::Vector3d known = Eigen::Vector3d::Zero();        // MPC's known part at the end
+  Eigen::Vector3d disturbance = Eigen::Vector3d::Zero();  // MPC's total at the end
   double max_overshoot = 0.0;  // beyond the final reference offset, along the pull
   double max_jump = 0.0;       // largest change of the total disturbance in one step [m/s^2]
 
@@ -92,8 +92,8 @@ struct Flight {
       plant.step(c.roll, c.pitch, c.yaw_rate, c.thrust, dt);
       if (t >= pull_start && stiffness > 0.0) {
         const Eigen::Vector3d final_offset = pull / stiffness;
-        max_overshoot =
-            std::max(max_overshoot, (plant.position - kHover - final_offset).dot(pull.normalized()));
+        max_overshoot = std::max(max_overshoot,
+                                 (plant.position - kHover - final_offset).dot(pull.normalized()));
       }
     }
     position = plant.position;
@@ -196,7 +196,8 @@ TEST(MpcAdmittance, StaleAdmittanceStateOrWrenchFallsBackToTheFullObserver) {
   LinearMpc mpc(p);
   const model::RigidBodyState s = test::MpcTestPlant{p, kHover}.state();
   mpc.setMeasuredForce(Eigen::Vector3d(1.0, 0.0, 0.0), 0.0);
-  ASSERT_TRUE(mpc.setAdmittanceState(coupling(true, {true, true, true}, Eigen::Vector3d::Zero(), 0.0)));
+  ASSERT_TRUE(
+      mpc.setAdmittanceState(coupling(true, {true, true, true}, Eigen::Vector3d::Zero(), 0.0)));
   mpc.computeCommand(s, 0.0);
   EXPECT_TRUE(mpc.forceKnown());
   mpc.computeCommand(s, 0.1);
@@ -206,14 +207,16 @@ TEST(MpcAdmittance, StaleAdmittanceStateOrWrenchFallsBackToTheFullObserver) {
   mpc.setMeasuredForce(Eigen::Vector3d(1.0, 0.0, 0.0), 0.4);  // fresh wrench, stale state
   mpc.computeCommand(s, 0.4);
   EXPECT_FALSE(mpc.forceKnown());
-  ASSERT_TRUE(mpc.setAdmittanceState(coupling(true, {true, true, true}, Eigen::Vector3d::Zero(), 0.4)));
+  ASSERT_TRUE(
+      mpc.setAdmittanceState(coupling(true, {true, true, true}, Eigen::Vector3d::Zero(), 0.4)));
   mpc.computeCommand(s, 0.41);
   EXPECT_TRUE(mpc.forceKnown());
   // Switched off by configuration: never known.
   p.admittance_known_force = false;
   LinearMpc off(p);
   off.setMeasuredForce(Eigen::Vector3d(1.0, 0.0, 0.0), 0.0);
-  ASSERT_TRUE(off.setAdmittanceState(coupling(true, {true, true, true}, Eigen::Vector3d::Zero(), 0.0)));
+  ASSERT_TRUE(
+      off.setAdmittanceState(coupling(true, {true, true, true}, Eigen::Vector3d::Zero(), 0.0)));
   off.computeCommand(s, 0.0);
   EXPECT_FALSE(off.forceKnown());
   EXPECT_TRUE(off.knownDisturbance().isZero());

@@ -89,7 +89,8 @@ TEST(LinearMpcBadConfig, OverlayKeyNotInTheBaseIsRefusedNamingTheKey) {
   expectRefused(
       "typo_overlay",
       [](const std::string& n) {
-        ros::param::set(n + "/config_files", kBase + " " + kRoot + "/test/mpc/config/typo_overlay.yaml");
+        ros::param::set(n + "/config_files",
+                        kBase + " " + kRoot + "/test/mpc/config/typo_overlay.yaml");
       },
       "horizon_stepz");
 }

@@ -25,11 +25,11 @@ struct AttitudeThrustCommand {
 
 /// What the MPC needs of the admittance controller (paper V), world frame.
 struct AdmittanceCoupling {
-  bool engaged = false;                            // its FSM is ENGAGED
-  std::array<bool, 3> axis_enabled{};              // x, y, z may move the reference
-  Eigen::Vector3d force_offset = Eigen::Vector3d::Zero();  // calibrated offset [N]
-  Eigen::Vector3d offset = Eigen::Vector3d::Zero();        // e = reference - desired [m]
-  Eigen::Vector3d offset_rate = Eigen::Vector3d::Zero();   // e' [m/s]
+  bool engaged = false;                                      // its FSM is ENGAGED
+  std::array<bool, 3> axis_enabled{};                        // x, y, z may move the reference
+  Eigen::Vector3d force_offset = Eigen::Vector3d::Zero();    // calibrated offset [N]
+  Eigen::Vector3d offset = Eigen::Vector3d::Zero();          // e = reference - desired [m]
+  Eigen::Vector3d offset_rate = Eigen::Vector3d::Zero();     // e' [m/s]
   Eigen::Vector3d admitted_force = Eigen::Vector3d::Zero();  // F it integrates (gated) [N]
   // Its axes (eq. 25): virtual_mass e'' + damping e' + stiffness e = F. The MPC predicts the
   // reference over its horizon with this model under the current F; virtual_mass <= 0 on an
@@ -37,7 +37,7 @@ struct AdmittanceCoupling {
   Eigen::Vector3d virtual_mass = Eigen::Vector3d::Zero();  // kg
   Eigen::Vector3d damping = Eigen::Vector3d::Zero();       // N s/m
   Eigen::Vector3d stiffness = Eigen::Vector3d::Zero();     // N/m
-  double time = 0.0;  // s, on the clock of computeCommand
+  double time = 0.0;                                       // s, on the clock of computeCommand
 
   /// virtual_mass, damping, stiffness of the x, y, z axes from an admittance configuration
   /// (`admittance.axes.<x|y|z>`, config/admittance.yaml); ParameterError naming a bad key.
