@@ -400,7 +400,7 @@ class LinearMpcNodelet : public nodelet::Nodelet {
   std::string world_frame_, mav_;
   std::string command_frame_;  // mav_ + "/base_link", built once (not per command)
   std::unique_ptr<mpc::LinearMpcSupervisor> supervisor_;
-  mpc::AdmittanceCoupling admittance_;      // its axis model (~admittance_config_files)
+  mpc::AdmittanceCoupling admittance_;  // its axis model (~admittance_config_files)
   std::unique_ptr<mpc::ReferencePairing> pairing_;
   ros::Time held_stamp_;                    // header stamp of the newest usable odometry
   mpc::MpcReferenceTrajectory trajectory_;  // conversion buffer, reused
