@@ -31,12 +31,20 @@ linear_mpc:
     external_wrench_timeout: 0.2  # s, older wrench -> the observer takes over
     attitude_bias_time_constant: 1.0  # s, attitude-loop input bias (absorbs a gain error)
     max_attitude_bias: 0.1            # rad
+    # observer source, while the admittance is engaged: its force (estimate - calibrated offset,
+    # enabled axes) is a known disturbance, the observer estimates only the rest, and the
+    # reference is predicted with the admittance's model (docs/control_design.md).
+    admittance_known_force: true
   solver: qpoases            # qpoases | proxqp (bench_mpc measures both)
   warm_start: true
   max_solver_iterations: 200
   # Nodelet: safety and I/O.
   odometry_timeout: 0.05     # s, older odometry never reaches the motors
-  flight_volume_min: [-20.0, -20.0, 0.0]
+  # The vehicle's flight volume (every scenario): references reach 0.6 m below the floor, so
+  # that a landing can be commanded as a descent below the ground beyond the slave's z
+  # max_deviation (0.5 m): the MPC then presses the vehicle onto the floor and the ground
+  # reaction exceeds the FSM's F_bar (docs/scenarios.md).
+  flight_volume_min: [-20.0, -20.0, -0.6]
   flight_volume_max: [20.0, 20.0, 10.0]
   failsafe_hover_time: 2.0          # s at hover thrust without odometry, then descend
   failsafe_descent_thrust_fraction: 0.95   # of hover thrust while descending

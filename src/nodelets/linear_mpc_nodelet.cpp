@@ -19,8 +19,11 @@
 #include <mutex>
 #include <pluginlib/class_list_macros.hpp>
 #include <string>
+#include <vector>
 
 #include "linear_mpc_configuration.h"
+#include "linear_mpc_messages.h"
+#include "passive_force_control/AdmittanceStatus.h"
 #include "passive_force_control/AttitudeThrust.h"
 #include "passive_force_control/model/parameter_error.h"
 #include "passive_force_control/mpc/linear_mpc_supervisor.h"
@@ -52,6 +55,7 @@ class LinearMpcNodelet : public nodelet::Nodelet {
       config = loadLinearMpcNodeletConfig(pnh);
       supervisor_ = std::make_unique<mpc::LinearMpcSupervisor>(config.params, config.safety);
       pairing_ = std::make_unique<mpc::ReferencePairing>(config.pairing);
+      admittance_ = config.admittance;
     } catch (const ParameterError& e) {
       NODELET_ERROR("linear MPC %s: configuration refused (%s): %s", mav_.c_str(),
                     config.source.c_str(), e.what());
@@ -66,8 +70,14 @@ class LinearMpcNodelet : public nodelet::Nodelet {
     reference_sub_ = nh.subscribe("reference", 10, &LinearMpcNodelet::onReference, this);
     trajectory_sub_ =
         nh.subscribe("reference_trajectory", 10, &LinearMpcNodelet::onTrajectory, this);
-    if (params.disturbance_source == mpc::DisturbanceSource::kExternal) {
+    // The estimator's wrench and the admittance's state (in-process, zero-copy): the observer
+    // source takes the admitted force as known while engaged (docs/control_design.md).
+    if (params.disturbance_source != mpc::DisturbanceSource::kNone) {
       wrench_sub_ = nh.subscribe("external_wrench", 10, &LinearMpcNodelet::onWrench, this);
+    }
+    if (params.disturbance_source == mpc::DisturbanceSource::kObserver &&
+        params.admittance_known_force) {
+      admittance_sub_ = nh.subscribe("status", 10, &LinearMpcNodelet::onAdmittanceStatus, this);
     }
     watchdog_ = nh.createTimer(ros::Duration(1.0 / supervisor_->safety().failsafe_rate),
                                &LinearMpcNodelet::onWatchdog, this);
@@ -157,6 +167,18 @@ class LinearMpcNodelet : public nodelet::Nodelet {
     supervisor_->mpc().setMeasuredForce(force, msg->header.stamp.toSec());
   }
 
+  void onAdmittanceStatus(const AdmittanceStatusConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    const mpc::AdmittanceCoupling state = couplingFromStatus(*msg, admittance_);
+    if (msg->header.stamp.isZero() || !supervisor_->mpc().setAdmittanceState(state)) {
+      supervisor_->countRejectedWrench("admittance status not finite or unstamped");
+      NODELET_WARN_THROTTLE(kThrottle,
+                            "%s: admittance status refused (NaN/Inf offset or zero stamp); the "
+                            "observer carries the whole force",
+                            mav_.c_str());
+    }
+  }
+
   void onOdometry(const nav_msgs::OdometryConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
     const ros::Time now = ros::Time::now();
@@ -235,61 +257,32 @@ class LinearMpcNodelet : public nodelet::Nodelet {
 
   void publish(const mpc::AttitudeThrustCommand& cmd, const ros::Time& stamp) {
     auto out = boost::make_shared<AttitudeThrust>();
-    out->header.stamp = stamp;
-    out->header.frame_id = command_frame_;
-    out->roll = cmd.roll;
-    out->pitch = cmd.pitch;
-    out->yaw_rate = cmd.yaw_rate;
-    out->thrust = cmd.thrust;
+    fillAttitudeThrust(cmd, stamp, command_frame_, out.get());
     command_pub_.publish(boost::shared_ptr<const AttitudeThrust>(out));
   }
 
   void publishPath(const ros::Time& stamp) {
     auto path = boost::make_shared<nav_msgs::Path>();
-    path->header.stamp = stamp;
-    path->header.frame_id = world_frame_;
-    const auto& points = supervisor_->mpc().predictedPositions();
-    path->poses.resize(points.size());
-    for (std::size_t k = 0; k < points.size(); ++k) {
-      auto& pose = path->poses[k];
-      pose.header.frame_id = world_frame_;
-      pose.header.stamp = stamp + ros::Duration(k * supervisor_->parameters().prediction_dt);
-      pose.pose.position = tf2::toMsg(points[k]);
-      pose.pose.orientation.w = 1.0;
-    }
+    fillPredictedPath(supervisor_->mpc().predictedPositions(),
+                      supervisor_->parameters().prediction_dt, stamp, world_frame_, path.get());
     path_pub_.publish(boost::shared_ptr<const nav_msgs::Path>(path));
   }
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
-    const mpc::LinearMpc& mpc = supervisor_->mpc();
-    const mpc::SupervisorCounters& c = supervisor_->counters();
-    const char* summary = "";
-    stat.summary(static_cast<std::uint8_t>(supervisor_->health(&summary)), summary);
-    stat.add("solver", mpc.solverName());
-    stat.add("disturbance_source", mpc::toString(mpc.parameters().disturbance_source));
-    for (const auto& [name, value] : c.named()) stat.add(name, value);
-    stat.add("solve_time_last_us", c.last_solve_us);
-    stat.add("solve_time_mean_us", c.mean_solve_us);
-    stat.add("solve_time_max_us", c.max_solve_us);
-    stat.add("solver_iterations_last", mpc.lastSolve().iterations);
-    stat.add("fallback_count", mpc.fallbackCount());
-    stat.add("last_rejection", c.last_rejection);
-    stat.add("chain_wait_for_reference", pairing_->parameters().wait_for_reference);
-    for (const auto& [name, value] : pairing_->counters().named()) stat.add(name, value);
-    const Eigen::Vector3d& d = mpc.disturbance();
-    stat.addf("disturbance_accel", "%.3f %.3f %.3f", d.x(), d.y(), d.z());
+    diagnoseLinearMpc(*supervisor_, *pairing_, stat);
   }
 
   std::mutex mutex_;
   std::string world_frame_, mav_;
   std::string command_frame_;  // mav_ + "/base_link", built once (not per command)
   std::unique_ptr<mpc::LinearMpcSupervisor> supervisor_;
+  mpc::AdmittanceCoupling admittance_;  // its axis model (~admittance_config_files)
   std::unique_ptr<mpc::ReferencePairing> pairing_;
   ros::Time held_stamp_;                    // header stamp of the newest usable odometry
   mpc::MpcReferenceTrajectory trajectory_;  // conversion buffer, reused
   std::vector<nodelet_support::TrajectorySample> samples_;  // conversion buffer, reused
   ros::Publisher command_pub_, path_pub_;
-  ros::Subscriber odometry_sub_, reference_sub_, trajectory_sub_, wrench_sub_;
+  ros::Subscriber odometry_sub_, reference_sub_, trajectory_sub_, wrench_sub_, admittance_sub_;
   ros::Timer watchdog_;
   ros::WallTimer pairing_timer_;
   std::unique_ptr<nodelet_support::ComponentDiagnostics> diagnostics_;

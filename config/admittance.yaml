@@ -1,7 +1,11 @@
-# Admittance controller of a transport SLAVE (paper VI-E): compliant in x and y (k = 0), a stiff
-# virtual spring holds the altitude (k_z = 10 N/m), free in yaw. Units: N, m, s; yaw N m, rad.
+# Admittance controller of every vehicle (paper V): the one base file. The role overlays in
+# config/admittance/ (master.yaml, slave.yaml, leash.yaml) hold only their differences; the
+# calibration, landing and collision blocks are written here once. The axes below are the
+# transport SLAVE's (paper VI-E): compliant in x and y (k = 0), a virtual spring holds the
+# altitude (k_z = 10 N/m), free in yaw. Units: N, m, s; yaw N m, rad.
 # e = reference - desired obeys  virtual_mass e'' + damping e' + stiffness e = F  per axis
-# (paper eq. 25-26), discretized exactly at control_rate.
+# (paper eq. 25-26), discretized exactly at control_rate. The MPC reads the same files to
+# predict the compliant reference (docs/control_design.md).
 admittance:
   control_rate: 100.0            # Hz, one step per wrench estimate
   stale_timeout: 0.1             # s, an older wrench freezes the reference (hold)
@@ -35,7 +39,10 @@ admittance:
     duration: 0.5                # T_landing, s
   collision:                     # paper VI-C
     enabled: true
-    force_threshold: 20.0        # N, |F|
+    # N, |F - offset|, one value for every scenario: above the landing press (estimate <= 11.2 N
+    # while engaged, 0.5 m/s touchdown) and the leash (<= 6.4 N), below what the estimate of a
+    # 1.2 m/s wall impact reaches within 40 ms (14 N; 17.7 N peak), measured (docs/scenarios.md).
+    force_threshold: 13.0
     safe_mode: retreat           # retreat along the force, or 'fixed' (safe_position)
     retreat_distance: 0.8        # m
     safe_position: [0.0, 0.0, 1.0]
