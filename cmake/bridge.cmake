@@ -71,7 +71,8 @@ if(TARGET pfc_sim)
   target_include_directories(pfc_lockstep_world PUBLIC include)
   target_link_libraries(pfc_lockstep_world PUBLIC pfc_bridge pfc_sim)
   add_library(pfc_world_nodelet src/nodelets/mujoco_world_nodelet.cpp
-    src/nodelets/world_markers.cpp src/nodelets/world_truth_publisher.cpp)
+    src/nodelets/world_markers.cpp src/nodelets/world_truth_publisher.cpp
+    src/nodelets/world_launch_overrides.cpp)
   target_link_libraries(pfc_world_nodelet pfc_lockstep_world pfc_nodelet_support ${catkin_LIBRARIES})
   add_dependencies(pfc_world_nodelet ${PROJECT_NAME}_generate_messages_cpp)
   list(APPEND PFC_BRIDGE_TARGETS pfc_lockstep_world pfc_world_nodelet)
@@ -83,6 +84,9 @@ if(TARGET pfc_sim)
     pfc_add_rostest_gtest(test_world_bridge test/world_bridge.test
       SOURCES test/bridge/test_world_bridge.cpp LIBRARIES pfc_model)
     add_dependencies(test_world_bridge pfc_world_nodelet pfc_hardware_bridge_nodelet)
+    # It checks 100 Hz real-time pacing: `make test` (ctest -j) runs it alone.
+    set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_world_bridge.test
+      PROPERTIES RUN_SERIAL TRUE)
     pfc_add_rostest_gtest(test_world_bridge_bad_input test/world_bridge_bad_input.test
       SOURCES test/bridge/test_world_bridge_bad_input.cpp LIBRARIES pfc_bridge pfc_model)
     add_dependencies(test_world_bridge_bad_input pfc_world_nodelet pfc_hardware_bridge_nodelet)

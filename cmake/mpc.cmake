@@ -39,6 +39,7 @@ set_target_properties(pfc_linear_mpc PROPERTIES BUILD_RPATH ${qpOASES_LIBRARY_DI
 
 pfc_add_gtest(test_linear_mpc
   SOURCES test/mpc/test_linear_mpc.cpp test/mpc/test_linear_mpc_parameters.cpp
+          test/mpc/test_linear_mpc_admittance.cpp
   LIBRARIES pfc_linear_mpc)
 pfc_add_gtest(test_linear_mpc_supervisor
   SOURCES test/mpc/test_linear_mpc_supervisor.cpp
@@ -53,7 +54,8 @@ pfc_add_gtest(test_linear_mpc_allocation
 pfc_add_benchmark(bench_mpc SOURCES benchmarks/bench_mpc.cpp LIBRARIES pfc_linear_mpc)
 
 # --- nodelet ------------------------------------------------------------------------------------
-add_library(pfc_linear_mpc_nodelet src/nodelets/linear_mpc_nodelet.cpp)
+add_library(pfc_linear_mpc_nodelet src/nodelets/linear_mpc_nodelet.cpp
+  src/nodelets/linear_mpc_configuration.cpp src/nodelets/linear_mpc_messages.cpp)
 target_link_libraries(pfc_linear_mpc_nodelet pfc_linear_mpc pfc_nodelet_support ${catkin_LIBRARIES})
 add_dependencies(pfc_linear_mpc_nodelet ${PROJECT_NAME}_generate_messages_cpp)
 
@@ -63,6 +65,8 @@ install(TARGETS pfc_linear_mpc pfc_linear_mpc_nodelet
 
 pfc_add_rostest_gtest(test_linear_mpc_nodelet test/mpc/linear_mpc_nodelet.test
   SOURCES test/mpc/test_linear_mpc_nodelet.cpp)
+pfc_add_rostest_gtest(test_linear_mpc_bad_config test/mpc/linear_mpc_bad_config.test
+  SOURCES test/mpc/test_linear_mpc_bad_config.cpp)
 
 # Attitude-model identification from the MuJoCo world (needs the sim component).
 if(TARGET pfc_sim)
