@@ -48,7 +48,7 @@ PY
       # A fixed camera: the bag has no tf for a camera to follow.
       /usr/bin/python3 "${root}/scripts/make_rviz_config.py" --scenario transport \
         --target-frame "" --focal -1.2 0.4 1.2 --distance 7 \
-        -o "${out}/replay.rviz" --replay "${out}/transport.bag" "${out}/replay.launch"
+        -o "${out}/replay.rviz" --replay "$(ls "${out}"/*.bag | tr '\n' ' ')" "${out}/replay.launch"
     fi
     echo "[demo] plots, time series and the flight log:"
     ls -1 "${out}"/*.png "${out}"/*.csv "${out}"/*.bag 2>/dev/null | sed 's/^/  /'

@@ -202,8 +202,8 @@ def main(argv=None):
     p.add_argument("--force-scale", type=float, default=0.1, help="m/N, for the display names")
     p.add_argument("--launch-dir", help="print the scenario's launch file (transport_n: written "
                    "into this folder, it has none in launch/)")
-    p.add_argument("--replay", nargs=2, metavar=("BAG", "LAUNCH"),
-                   help="also write LAUNCH: replays BAG with this config")
+    p.add_argument("--replay", nargs=2, metavar=("BAGS", "LAUNCH"),
+                   help="also write LAUNCH: replays BAGS (space-separated) with this config")
     p.add_argument("-o", "--output", required=True)
     a = p.parse_args(argv)
     mavs, focal, distance, yaw, pitch, target = SCENARIOS[a.scenario]
@@ -230,7 +230,8 @@ def main(argv=None):
         f.write(text)
     if a.replay:
         with open(a.replay[1], "w") as f:
-            f.write(replay_launch(mavs, os.path.abspath(a.output), os.path.abspath(a.replay[0])))
+            bags = " ".join(os.path.abspath(b) for b in a.replay[0].split())
+            f.write(replay_launch(mavs, os.path.abspath(a.output), bags))
     if a.launch_dir:
         root = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..")
         launch = os.path.normpath(os.path.join(root, "launch", "sim_%s.launch" % a.scenario))
