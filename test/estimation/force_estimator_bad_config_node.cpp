@@ -9,14 +9,9 @@
 #include <mutex>
 #include <string>
 
-namespace {
+#include "../support/refusal_watch.h"
 
-struct Report {
-  std::mutex mutex;
-  bool seen = false;
-  std::uint8_t level = 0;
-  std::string message, error;
-};
+namespace {
 
 void expectRefused(const std::string& config, const std::string& vehicle,
                    const std::string& expected_in_error) {
@@ -25,41 +20,17 @@ void expectRefused(const std::string& config, const std::string& vehicle,
   ros::param::del(name);
   if (!config.empty()) ros::param::set(name + "/config_file", config);
   if (!vehicle.empty()) ros::param::set(name + "/vehicle_config", vehicle);
-  Report report;
-  ros::Subscriber sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
-      "/diagnostics", 100, [&report](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
-        std::lock_guard<std::mutex> lock(report.mutex);
-        for (const auto& s : m->status) {
-          if (s.name.find("force estimator") == std::string::npos) continue;
-          if (s.message == "Node starting up") continue;  // the updater's first report
-          report.seen = true;
-          report.level = s.level;
-          report.message = s.message;
-          for (const auto& kv : s.values) {
-            if (kv.key == "error") report.error = kv.value;
-          }
-        }
-      });
+  passive_force_control::test::RefusalWatch watch(nh, "force estimator");
   ros::AsyncSpinner spinner(1);
   spinner.start();
   nodelet::Loader manager(false);
   ASSERT_TRUE(manager.load(name, "passive_force_control/ForceEstimator", nodelet::M_string(),
                            nodelet::V_string()));
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(5.0);
-  while (ros::WallTime::now() < deadline) {
-    {
-      std::lock_guard<std::mutex> lock(report.mutex);
-      if (report.seen) break;
-    }
-    ros::WallDuration(0.05).sleep();
-  }
-  {
-    std::lock_guard<std::mutex> lock(report.mutex);
-    ASSERT_TRUE(report.seen);
-    EXPECT_EQ(report.level, diagnostic_msgs::DiagnosticStatus::ERROR);
-    EXPECT_EQ(report.message, "configuration refused");
-    EXPECT_NE(report.error.find(expected_in_error), std::string::npos) << report.error;
-  }
+  const passive_force_control::test::RefusalWatch::Report report = watch.waitForReport(5.0);
+  ASSERT_TRUE(report.seen);
+  EXPECT_EQ(report.level, diagnostic_msgs::DiagnosticStatus::ERROR);
+  EXPECT_EQ(report.message, "configuration refused");
+  EXPECT_NE(report.error.find(expected_in_error), std::string::npos) << report.error;
   // Nothing was advertised: a refused estimator publishes no wrench.
   ros::master::V_TopicInfo topics;
   ASSERT_TRUE(ros::master::getTopics(topics));

@@ -10,17 +10,12 @@
 #include <mutex>
 #include <string>
 
+#include "../support/refusal_watch.h"
+
 namespace {
 
 const std::string kRoot(PFC_SOURCE_DIR);
 const std::string kBase = kRoot + "/config/linear_mpc.yaml";
-
-struct Report {
-  std::mutex mutex;
-  bool seen = false;
-  std::uint8_t level = 0;
-  std::string message, error;
-};
 
 // Sets the private parameters with `setup` (under `name`), loads the nodelet, expects refusal.
 void expectRefused(const std::string& case_name,
@@ -31,42 +26,18 @@ void expectRefused(const std::string& case_name,
   ros::param::set(name + "/mav_name", "mpc_" + case_name);
   ros::param::set(name + "/vehicle_config", kRoot + "/config/firefly.yaml");
   setup(name);
-  Report report;
-  ros::Subscriber sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
-      "/diagnostics", 100, [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
-        std::lock_guard<std::mutex> lock(report.mutex);
-        for (const auto& s : m->status) {
-          if (s.name.find("linear mpc mpc_" + case_name) == std::string::npos) continue;
-          if (s.message == "Node starting up") continue;
-          report.seen = true;
-          report.level = s.level;
-          report.message = s.message;
-          for (const auto& kv : s.values) {
-            if (kv.key == "error") report.error = kv.value;
-          }
-        }
-      });
+  passive_force_control::test::RefusalWatch watch(nh, "linear mpc mpc_" + case_name);
   ros::AsyncSpinner spinner(1);
   spinner.start();
   nodelet::Loader manager(false);
   ASSERT_TRUE(manager.load(name, "passive_force_control/LinearMpc", nodelet::M_string(),
                            nodelet::V_string()));
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(10.0);
-  while (ros::WallTime::now() < deadline) {
-    {
-      std::lock_guard<std::mutex> lock(report.mutex);
-      if (report.seen) break;
-    }
-    ros::WallDuration(0.05).sleep();
-  }
-  {
-    std::lock_guard<std::mutex> lock(report.mutex);
-    ASSERT_TRUE(report.seen) << case_name;
-    EXPECT_EQ(report.level, diagnostic_msgs::DiagnosticStatus::ERROR) << case_name;
-    EXPECT_EQ(report.message, "configuration refused") << case_name;
-    EXPECT_NE(report.error.find(expected_in_error), std::string::npos)
-        << case_name << ": " << report.error;
-  }
+  const passive_force_control::test::RefusalWatch::Report report = watch.waitForReport(10.0);
+  ASSERT_TRUE(report.seen) << case_name;
+  EXPECT_EQ(report.level, diagnostic_msgs::DiagnosticStatus::ERROR) << case_name;
+  EXPECT_EQ(report.message, "configuration refused") << case_name;
+  EXPECT_NE(report.error.find(expected_in_error), std::string::npos)
+      << case_name << ": " << report.error;
   ros::master::V_TopicInfo topics;
   ASSERT_TRUE(ros::master::getTopics(topics));
   for (const auto& t : topics) {

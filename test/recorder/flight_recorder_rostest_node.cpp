@@ -24,6 +24,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/refusal_watch.h"
 #include "passive_force_control/RotorSpeeds.h"
 
 using namespace passive_force_control;
@@ -169,32 +170,11 @@ TEST(FlightRecorder, RecordsExactlyEveryMessageOfEveryType) {
   fs::remove_all(dir);
 }
 
-struct Report {
-  std::mutex mutex;
-  bool seen = false;
-  std::uint8_t level = 0;
-  std::string message;
-};
-
 // Loads a recorder with `name`'s params already set and expects a refusal naming `expected`.
 void expectRefused(const std::string& name, const std::string& expected) {
   ros::NodeHandle nh;
-  Report report;
   const std::string status_name = "flight recorder " + name;
-  ros::Subscriber sub = nh.subscribe<diagnostic_msgs::DiagnosticArray>(
-      "/diagnostics", 100, [&](const diagnostic_msgs::DiagnosticArray::ConstPtr& m) {
-        std::lock_guard<std::mutex> lock(report.mutex);
-        for (const auto& s : m->status) {
-          if (s.name.find(status_name) == std::string::npos) continue;
-          if (s.message == "Node starting up") continue;
-          report.seen = true;
-          report.level = s.level;
-          report.message = s.message;
-          for (const auto& kv : s.values) {
-            if (kv.key == "error") report.message += ": " + kv.value;
-          }
-        }
-      });
+  passive_force_control::test::RefusalWatch watch(nh, status_name);
   ros::Publisher probe = nh.advertise<nav_msgs::Odometry>("odometry", 1);
   ros::AsyncSpinner spinner(1);
   spinner.start();
@@ -202,21 +182,11 @@ void expectRefused(const std::string& name, const std::string& expected) {
   nodelet::Loader manager(false);
   ASSERT_TRUE(manager.load(name, "passive_force_control/FlightRecorder", nodelet::M_string(),
                            nodelet::V_string()));
-  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(10.0);
-  while (ros::WallTime::now() < deadline) {
-    {
-      std::lock_guard<std::mutex> lock(report.mutex);
-      if (report.seen) break;
-    }
-    ros::WallDuration(0.05).sleep();
-  }
-  {
-    std::lock_guard<std::mutex> lock(report.mutex);
-    ASSERT_TRUE(report.seen) << "no diagnostics from " << status_name;
-    EXPECT_EQ(report.level, diagnostic_msgs::DiagnosticStatus::ERROR);
-    EXPECT_EQ(report.message.rfind("configuration refused: ", 0), 0u) << report.message;
-    EXPECT_NE(report.message.find(expected), std::string::npos) << report.message;
-  }
+  const passive_force_control::test::RefusalWatch::Report report = watch.waitForReport(10.0);
+  ASSERT_TRUE(report.seen) << "no diagnostics from " << status_name;
+  EXPECT_EQ(report.level, diagnostic_msgs::DiagnosticStatus::ERROR);
+  EXPECT_EQ(report.message, "configuration refused");
+  EXPECT_NE(report.error.find(expected), std::string::npos) << report.error;
   EXPECT_EQ(probe.getNumSubscribers(), 0u) << "a refused recorder subscribed";
   spinner.stop();
   manager.clear();
