@@ -71,8 +71,8 @@ if(TARGET pfc_sim)
   target_include_directories(pfc_lockstep_world PUBLIC include)
   target_link_libraries(pfc_lockstep_world PUBLIC pfc_bridge pfc_sim)
   add_library(pfc_world_nodelet src/nodelets/mujoco_world_nodelet.cpp
-    src/nodelets/world_markers.cpp src/nodelets/world_truth_publisher.cpp
-    src/nodelets/world_launch_overrides.cpp)
+    src/nodelets/world_launch_overrides.cpp src/nodelets/world_markers.cpp
+    src/nodelets/world_truth_publisher.cpp)
   target_link_libraries(pfc_world_nodelet pfc_lockstep_world pfc_nodelet_support ${catkin_LIBRARIES})
   add_dependencies(pfc_world_nodelet ${PROJECT_NAME}_generate_messages_cpp)
   list(APPEND PFC_BRIDGE_TARGETS pfc_lockstep_world pfc_world_nodelet)

@@ -54,8 +54,8 @@ pfc_add_gtest(test_linear_mpc_allocation
 pfc_add_benchmark(bench_mpc SOURCES benchmarks/bench_mpc.cpp LIBRARIES pfc_linear_mpc)
 
 # --- nodelet ------------------------------------------------------------------------------------
-add_library(pfc_linear_mpc_nodelet src/nodelets/linear_mpc_nodelet.cpp
-  src/nodelets/linear_mpc_configuration.cpp src/nodelets/linear_mpc_messages.cpp)
+add_library(pfc_linear_mpc_nodelet src/nodelets/linear_mpc_configuration.cpp
+  src/nodelets/linear_mpc_messages.cpp src/nodelets/linear_mpc_nodelet.cpp)
 target_link_libraries(pfc_linear_mpc_nodelet pfc_linear_mpc pfc_nodelet_support ${catkin_LIBRARIES})
 add_dependencies(pfc_linear_mpc_nodelet ${PROJECT_NAME}_generate_messages_cpp)
 
