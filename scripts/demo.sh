@@ -34,7 +34,7 @@ rows = [
      "F_z/k_z = %.3f predicted; the paper: the slave sinks by F_z/k_z" % g("predicted_altitude_loss_m")),
     ("  error vs F_z/k_z (m)", "%.3f" % g("altitude_loss_prediction_error_m"), "-"),
     ("slave force estimate RMS error (N)", "%.2f" % g("slave_force_rms_error_N"),
-     "hover, VI: 0.43 / 0.49 / 0.57 (x / y / z, Table I)"),
+     "- (vs world truth in the carry; the paper's Table I is a hover against a force sensor)"),
     ("payload path RMS (m)", "%.2f" % g("payload_path_rms_m"), "- (Fig. 9-10: paths)"),
     ("payload goal error (m)", "%.2f" % g("payload_goal_error_m"), "-"),
     ("max wire tension (N)", "%.1f" % g("max_wire_tension_N"), "- (Fig. 11: slave force)"),
