@@ -41,6 +41,7 @@ if(CATKIN_ENABLE_TESTING)
               --build ${CMAKE_BINARY_DIR} --launch sim_transport.launch --seed 5 --end-time 19.0
               --arg scenario_config:=${PROJECT_SOURCE_DIR}/config/scenarios/transport_short.yaml
               --out ${CMAKE_BINARY_DIR}/determinism/transport)
-    set_tests_properties(pfc_determinism_transport PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE)
+    # Not RUN_SERIAL: what else ctest -j runs beside it only adds to the load it must not feel.
+    set_tests_properties(pfc_determinism_transport PROPERTIES TIMEOUT 900)
   endif()
 endif()

@@ -112,7 +112,7 @@ def main():
     out = o.out or tempfile.mkdtemp(prefix="pfc_determinism_")
     if os.path.exists(out) and os.listdir(out):
         shutil.rmtree(out)
-    lcm = 7800 + os.getpid() % 150
+    lcm = 7950 + os.getpid() % 50  # a range no other test in the repository uses
     runs = {}
     for key, seed, load in (("a", o.seed, False), ("b", o.seed, True), ("c", o.seed + 1, False)):
         d = os.path.join(out, key)
