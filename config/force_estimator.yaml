@@ -40,7 +40,6 @@ force_estimator:
 
 # ROS wrapper (ForceEstimator nodelet); private ROS params of the same name override.
 publishing:
-  marker_scale: 0.1               # m of arrow per N of force
   diagnostics_period: 1.0         # s
   expected_odometry_rate: 100.0   # Hz, for the diagnostics frequency check
   publish_invalid_wrench: false   # false: external_wrench only while the estimate is valid

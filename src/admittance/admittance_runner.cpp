@@ -79,22 +79,6 @@ AdmittanceLogLine& AdmittanceLog::add(AdmittanceLogKind kind, AdmittanceLogSever
   return line;
 }
 
-AdmittanceSpringPolyline virtualSpringPolyline(const Eigen::Vector3d& from,
-                                               const Eigen::Vector3d& to) {
-  const Eigen::Vector3d axis = to - from;
-  Eigen::Vector3d side = axis.cross(Eigen::Vector3d::UnitZ());
-  if (side.norm() < 1e-6) side = Eigen::Vector3d::UnitX();
-  side = 0.04 * side.normalized();
-  constexpr int kLast = kAdmittanceSpringPoints - 1;
-  AdmittanceSpringPolyline points;
-  for (int i = 0; i <= kLast; ++i) {
-    const double s = static_cast<double>(i) / kLast;
-    const double wiggle = (i == 0 || i == kLast) ? 0.0 : ((i % 2) ? 1.0 : -1.0);
-    points[i] = from + s * axis + wiggle * side;
-  }
-  return points;
-}
-
 AdmittanceRunner::AdmittanceRunner(const AdmittanceParameters& parameters)
     : controller_(parameters), period_(parameters.controlPeriod()) {}
 
@@ -227,10 +211,6 @@ AdmittanceTickOutcome AdmittanceRunner::tick(double now) {
     out.publish = true;
     out.reference = controller_.lastReference();
   }
-  if (++marker_tick_ >= kAdmittanceMarkerDivider) {
-    marker_tick_ = 0;
-    out.marker_due = true;
-  }
   return out;
 }
 
@@ -302,13 +282,6 @@ AdmittanceVehicleState AdmittanceRunner::vehicleAt(double stamp) const {
   AdmittanceVehicleState v = vehicle_;
   v.valid = vehicle_.valid && std::abs(stamp - odometry_stamp_) < parameters().odometry_timeout;
   return v;
-}
-
-bool AdmittanceRunner::springAt(double time, AdmittanceSpringPolyline* points) const {
-  AdmittancePose desired;
-  if (!controller_.hasReference() || !desiredAt(time, &desired)) return false;
-  *points = virtualSpringPolyline(desired.position, controller_.lastReference().position);
-  return true;
 }
 
 AdmittanceCommandResult AdmittanceRunner::command(AdmittanceCommand command, double now) {

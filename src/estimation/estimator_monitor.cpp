@@ -12,7 +12,6 @@ void EstimatorOutputSettings::validate(const std::string& key_prefix) const {
       throw ParameterError(key_prefix + key, "must be > 0 and finite");
     }
   };
-  require_positive(marker_scale, "marker_scale");
   require_positive(diagnostics_period, "diagnostics_period");
   require_positive(expected_odometry_rate, "expected_odometry_rate");
 }
@@ -21,7 +20,6 @@ EstimatorOutputSettings EstimatorOutputSettings::fromYaml(const ParameterReader&
   EstimatorOutputSettings s;
   if (!root.has("publishing")) return s;
   const ParameterReader r = root.child("publishing");
-  s.marker_scale = r.positive("marker_scale", s.marker_scale);
   s.diagnostics_period = r.positive("diagnostics_period", s.diagnostics_period);
   s.expected_odometry_rate = r.positive("expected_odometry_rate", s.expected_odometry_rate);
   s.publish_invalid_wrench = r.boolean("publish_invalid_wrench", s.publish_invalid_wrench);

@@ -185,7 +185,6 @@ TEST(AdmittanceRunner, WaitingForTheFirstWrenchPublishesTheDesiredPose) {
   EXPECT_TRUE(tick.waiting);
   EXPECT_TRUE(tick.stale);
   EXPECT_FALSE(tick.publish);  // no desired pose yet either
-  EXPECT_FALSE(tick.marker_due);
   ASSERT_EQ(tick.log.count, 1);
   EXPECT_EQ(tick.log.lines[0].kind, AdmittanceLogKind::kWaiting);
   EXPECT_TRUE(r.stale());
@@ -253,20 +252,6 @@ TEST(AdmittanceRunner, NodeClockResetDoesNotMakeTheStreamStale) {
   EXPECT_FALSE(p.runner.tick(5.0).stale);
   EXPECT_FALSE(p.runner.tick(5.05).stale);
   EXPECT_TRUE(p.runner.tick(5.2).stale);
-}
-
-TEST(AdmittanceRunner, MarkerIsDueEveryTenthTick) {
-  Pair p;
-  p.step(kPull);
-  int due = 0;
-  for (int i = 1; i <= 30; ++i) due += p.runner.tick(p.t + 0.001 * i).marker_due;
-  EXPECT_EQ(due, 3);
-  AdmittanceSpringPolyline spring;
-  ASSERT_TRUE(p.runner.springAt(p.t, &spring));
-  EXPECT_EQ(spring.front(), desired().position);
-  EXPECT_EQ(spring.back(), p.runner.controller().lastReference().position);
-  AdmittanceRunner fresh(parameters());
-  EXPECT_FALSE(fresh.springAt(kT0, &spring));  // no reference yet
 }
 
 TEST(AdmittanceRunner, OdometryCountsOnlyWithinTheFreshnessLimit) {
@@ -446,23 +431,6 @@ TEST(AdmittanceRunner, LogOfABurstKeepsTheFirstLinesAndTheNewest) {
   const AdmittanceLogLine& l = log.add(AdmittanceLogKind::kTransition, AdmittanceLogSeverity::kInfo,
                                        false, "%s", long_text.c_str());
   EXPECT_EQ(std::string(l.text.data()).size(), l.text.size() - 1);
-}
-
-TEST(AdmittanceSpring, ZigZagFromDesiredToReference) {
-  const Eigen::Vector3d a(0, 0, 1), b(1, 0, 1);
-  const AdmittanceSpringPolyline s = virtualSpringPolyline(a, b);
-  EXPECT_EQ(s.front(), a);
-  EXPECT_EQ(s.back(), b);
-  for (int i = 1; i + 1 < kAdmittanceSpringPoints; ++i) {
-    EXPECT_NEAR(s[i].x(), static_cast<double>(i) / (kAdmittanceSpringPoints - 1), 1e-12);
-    EXPECT_NEAR(std::abs(s[i].y()), 0.04, 1e-12);  // across the spring, horizontal
-    EXPECT_EQ(s[i].z(), 1.0);
-    if (i + 2 < kAdmittanceSpringPoints) EXPECT_LT(s[i].y() * s[i + 1].y(), 0.0);  // alternates
-  }
-  // Vertical (or zero-length) spring: the zig-zag goes along x.
-  const AdmittanceSpringPolyline v = virtualSpringPolyline(a, a);
-  EXPECT_NEAR(std::abs(v[1].x()), 0.04, 1e-12);
-  EXPECT_EQ(v[1].y(), 0.0);
 }
 
 }  // namespace

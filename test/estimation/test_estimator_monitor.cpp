@@ -120,7 +120,6 @@ TEST(EstimatorMonitor, RepairsBetweenTwoSnapshots) {
 TEST(EstimatorOutputSettings, ShippedConfigAndImpossibleValues) {
   const auto shipped = estimation::EstimatorOutputSettings::fromYaml(
       ParameterReader::fromFile(kRoot + "/config/force_estimator.yaml"));
-  EXPECT_DOUBLE_EQ(shipped.marker_scale, 0.1);
   EXPECT_DOUBLE_EQ(shipped.expected_odometry_rate, 100.0);
   EXPECT_FALSE(shipped.publish_invalid_wrench);
   // No section: defaults.
@@ -136,12 +135,11 @@ TEST(EstimatorOutputSettings, ShippedConfigAndImpossibleValues) {
       EXPECT_EQ(e.key(), key) << e.what();
     }
   };
-  refused("publishing: {marker_scale: -1.0}", "publishing.marker_scale");
   refused("publishing: {diagnostics_period: 0.0}", "publishing.diagnostics_period");
   refused("publishing: {expected_odometry_rate: .nan}", "publishing.expected_odometry_rate");
   refused("publishing: {publish_invalid_wrench: maybe}", "publishing.publish_invalid_wrench");
   estimation::EstimatorOutputSettings s;
-  s.marker_scale = std::numeric_limits<double>::infinity();
+  s.diagnostics_period = std::numeric_limits<double>::infinity();
   EXPECT_THROW(s.validate(), ParameterError);
 }
 

@@ -101,23 +101,12 @@ struct AdmittanceTickOutcome {
   double wrench_age = 0.0;   // s since the last accepted wrench arrived
   bool publish = false;      // publish `reference` (frozen: it is not kept as the last one)
   AdmittancePose reference;  //
-  bool marker_due = false;   // the virtual-spring marker's turn (control rate / 10)
   AdmittanceLog log;         // waiting, went stale, holding
 };
 
 /// A wrench stamp this far [s] behind the previous one is a clock reset (a restarted bag or
 /// simulation), not a late sample: the time base restarts.
 constexpr double kAdmittanceStampRebase = 1.0;
-/// The virtual-spring marker is refreshed every this many watchdog ticks.
-constexpr int kAdmittanceMarkerDivider = 10;
-/// Points of the virtual-spring polyline: 12 coils, two points each, plus the end.
-constexpr int kAdmittanceSpringPoints = 25;
-using AdmittanceSpringPolyline = std::array<Eigen::Vector3d, kAdmittanceSpringPoints>;
-
-/// The virtual spring of eq. 25 drawn as a zig-zag from `from` (desired) to `to` (reference),
-/// 4 cm wide, in the horizontal plane across the spring (x if the spring is vertical).
-AdmittanceSpringPolyline virtualSpringPolyline(const Eigen::Vector3d& from,
-                                               const Eigen::Vector3d& to);
 
 /// The controller driven by time-stamped streams, without ROS: the wrench samples advance the
 /// law by their stamps (one exact step per control period of elapsed stamp time, a phase
@@ -162,8 +151,6 @@ class AdmittanceRunner {
   /// Where the vehicle was at its first odometry (the first call counts): what a step is
   /// answered with before the scenario sent a desired pose. Refused if not finite.
   void holdStartPose(const AdmittancePose& pose);
-  /// The spring from the desired position at `time` to the last reference; false without both.
-  bool springAt(double time, AdmittanceSpringPolyline* points) const;
 
   /// An operator command at `now`. kReset leaves collision mode around the desired pose at
   /// `now` (or the last reference without one).
@@ -202,7 +189,6 @@ class AdmittanceRunner {
   double pending_time_ = 0.0;  // stamp time not yet turned into steps, in [-T/2, T/2)
   double last_wrench_arrival_ = 0.0;
   bool stale_ = false;
-  int marker_tick_ = 0;
 };
 
 }  // namespace passive_force_control::admittance

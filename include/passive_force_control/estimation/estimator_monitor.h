@@ -12,7 +12,6 @@ namespace passive_force_control::estimation {
 
 /// The wrapper's settings (`publishing:` in force_estimator.yaml), validated like the core's.
 struct EstimatorOutputSettings {
-  double marker_scale = 0.1;              // m of arrow per N
   double diagnostics_period = 1.0;        // s
   double expected_odometry_rate = 100.0;  // Hz, for the rate check
   bool publish_invalid_wrench = false;    // false: external_wrench only while valid
