@@ -254,6 +254,29 @@ TEST(AdmittanceRunner, NodeClockResetDoesNotMakeTheStreamStale) {
   EXPECT_TRUE(p.runner.tick(5.2).stale);
 }
 
+// What a lockstep step is answered with before any wrench (docs/bridge.md "Protocol"): nothing
+// at all until a start pose or a desired pose exists (the nodelet's ~wait_for_desired skips the
+// start pose, so the world waits for the scenario's input), then the start pose, then the
+// desired pose once it came.
+TEST(AdmittanceRunner, HeldReferenceBeforeAnyWrench) {
+  AdmittanceRunner r(parameters());
+  AdmittancePose held;
+  EXPECT_FALSE(r.heldReference(kT0, &held));
+  // A start pose that is not finite is refused: still nothing to answer with.
+  r.holdStartPose({Eigen::Vector3d(std::nan(""), 0.0, 1.0), 0.0});
+  EXPECT_FALSE(r.heldReference(kT0, &held));
+  r.holdStartPose({Eigen::Vector3d(0.5, 0.0, 0.2), 0.0});
+  ASSERT_TRUE(r.heldReference(kT0, &held));
+  EXPECT_EQ(held.position, Eigen::Vector3d(0.5, 0.0, 0.2));
+  // Only the first odometry's pose counts.
+  r.holdStartPose({Eigen::Vector3d(9.0, 9.0, 9.0), 0.0});
+  ASSERT_TRUE(r.heldReference(kT0, &held));
+  EXPECT_EQ(held.position, Eigen::Vector3d(0.5, 0.0, 0.2));
+  ASSERT_FALSE(r.setDesiredPose(desired()).has_value());
+  ASSERT_TRUE(r.heldReference(kT0, &held));
+  expectSame(held, desired());
+}
+
 TEST(AdmittanceRunner, OdometryCountsOnlyWithinTheFreshnessLimit) {
   AdmittanceParameters params = parameters();
   EXPECT_EQ(params.odometry_timeout, 0.5);  // the default

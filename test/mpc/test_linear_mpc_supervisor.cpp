@@ -170,6 +170,21 @@ TEST_F(SupervisorTest, WatchdogWaitsForTheFirstOdometryAndForBothClocks) {
   EXPECT_EQ(supervisor_.counters().failsafe_commands, 0u);
 }
 
+// The silence counts from the odometry's stamp, not from when it was handled: a clock that
+// lagged behind the chain at handling time (a loaded machine in lockstep) cannot make fresh
+// odometry look old later, and a late handling cannot hide a stream that stopped.
+TEST_F(SupervisorTest, WatchdogSilenceCountsFromTheOdometryStamp) {
+  // Stamped 1.0, handled while the node's clock still read 0.97 (behind the chain).
+  ASSERT_FALSE(supervisor_.onOdometry(at(Eigen::Vector3d(0, 0, 1.6)), 1.0, 0.97, 5.0).failsafe);
+  EXPECT_NEAR(supervisor_.silence(1.0 + 0.9 * kTimeout), 0.9 * kTimeout, 1e-12);
+  EXPECT_FALSE(supervisor_.onWatchdog(1.0 + 0.9 * kTimeout, 5.0 + 10 * kTimeout));
+  EXPECT_FALSE(supervisor_.inFailsafe());
+  // Stamped 2.0, handled late (clock 2.04): the stream stopped at 2.0, so 2.0 + 1.1 timeout
+  // is past the limit although only 0.01 s passed since it was handled.
+  ASSERT_FALSE(supervisor_.onOdometry(at(Eigen::Vector3d(0, 0, 1.6)), 2.0, 2.04, 6.0).failsafe);
+  EXPECT_TRUE(supervisor_.onWatchdog(2.0 + 1.1 * kTimeout, 6.0 + 10 * kTimeout));
+}
+
 TEST_F(SupervisorTest, WatchdogEntersTheFailsafeAfterTheTimeoutThenDescends) {
   fresh(1.0);
   const auto first = supervisor_.onWatchdog(1.0 + 2 * kTimeout, 1.0 + 2 * kTimeout);
