@@ -4,6 +4,7 @@ add_library(pfc_estimation
   src/estimation/estimator_monitor.cpp
   src/estimation/estimator_status.cpp
   src/estimation/force_estimator_parameters.cpp
+  src/estimation/hover_offset_calibration.cpp
   src/estimation/input_checker.cpp
   src/estimation/odometry_measurement.cpp
   src/estimation/usque_force_estimator.cpp)
@@ -34,6 +35,7 @@ pfc_add_gtest(test_estimator_inputs
 
 pfc_add_gtest(test_estimator_monitor
   SOURCES test/estimation/test_estimator_monitor.cpp
+          test/estimation/test_hover_offset_calibration.cpp
   LIBRARIES pfc_test_synthetic_flight)
 
 # Own binary: it replaces the global operator new to count allocations.

@@ -3,6 +3,7 @@
 flight_recorder:
   topics:
     - {topic: odometry, type: nav_msgs/Odometry}
+    - {topic: odometry_receipt, type: sensor_msgs/TimeReference}
     - {topic: rotor_speeds, type: passive_force_control/RotorSpeeds}
     - {topic: external_wrench, type: geometry_msgs/WrenchStamped}
     - {topic: external_wrench_covariance, type: passive_force_control/WrenchCovarianceStamped}

@@ -38,6 +38,20 @@ force_estimator:
   stale_force_std: 10.0           # N: covariance floor while rotor speeds are stale
   stale_torque_std: 1.0           # N m
 
+# Hover offset calibration (paper V-C's offset removal, HoverOffsetCalibration): model mismatch
+# (mass, thrust constant, attitude bias) is a constant wrench in hover. The admittance FSM removes
+# it while it runs; a vehicle flying without the admittance (vehicle.launch with_admittance:=false,
+# e.g. the force-sensor experiment) has the estimator do it: once hovering steadily for
+# hover_time, the mean estimate over duration (T_avg, as the FSM's) is subtracted from then on.
+offset_calibration:
+  enabled: false           # vehicle.launch: true exactly when no admittance FSM runs
+  hover_speed: 0.15        # m/s, as the FSM's calibration
+  hover_rate: 0.3          # rad/s, |omega|
+  max_offset_force: 3.0    # N: a larger |F| is a load or a contact (a 5 % mass error is ~0.8 N)
+  max_offset_torque: 0.3   # N m
+  hover_time: 1.0          # s
+  duration: 2.0            # T_avg, s
+
 # ROS wrapper (ForceEstimator nodelet); private ROS params of the same name override.
 publishing:
   diagnostics_period: 1.0         # s

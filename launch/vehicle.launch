@@ -54,6 +54,8 @@
       <arg name="mav_name" value="$(arg mav_name)"/>
       <arg name="vehicle_config" value="$(arg vehicle_config)"/>
       <arg name="estimator_config" value="$(arg estimator_config)"/>
+      <!-- One offset removal in the chain: the admittance FSM's, or without it the estimator's. -->
+      <arg name="offset_calibration" value="$(eval not with_admittance)"/>
     </include>
     <include if="$(arg with_admittance)" file="$(find passive_force_control)/launch/include/admittance.launch.xml">
       <arg name="manager" value="$(arg manager)"/>

@@ -19,3 +19,12 @@ uint64 clock_resets         # stamps jumped back > clock_reset_threshold: restar
 uint64 gap_resets
 uint64 stale_rotor_steps
 uint64 cholesky_failures
+
+# Hover offset calibration (offset_calibration in force_estimator.yaml; on only for a vehicle
+# flying without the admittance FSM, which otherwise removes the offset itself).
+uint8 CALIBRATION_OFF=0
+uint8 CALIBRATION_WAITING=1    # waiting for a steady hover
+uint8 CALIBRATION_AVERAGING=2  # averaging the estimate for T_avg
+uint8 CALIBRATION_DONE=3       # external_wrench = estimate - offset
+uint8 offset_calibration
+float64[4] offset              # [F_x, F_y, F_z (world, N), tau_z (N m)] subtracted from the estimate

@@ -8,6 +8,7 @@
   <arg name="vehicle_config" default="$(find passive_force_control)/config/firefly.yaml"/>
   <arg name="estimator_config" default="$(find passive_force_control)/config/force_estimator.yaml $(find passive_force_control)/config/estimator/vi.yaml" doc="base + sensor overlay (space-separated)"/>
   <arg name="publish_debug_addresses" default="false" doc="publish ~debug/external_wrench_address (zero-copy test)"/>
+  <arg name="offset_calibration" default="false" doc="the estimator removes its hover offset itself (offset_calibration, for a vehicle without the admittance FSM)"/>
   <node pkg="nodelet" type="nodelet" name="force_estimator"
         args="load passive_force_control/ForceEstimator $(arg manager)" output="screen">
     <param name="config_files" value="$(arg estimator_config)"/>
@@ -15,5 +16,6 @@
     <param name="mav_name" value="$(arg mav_name)"/>
     <param name="body_frame" value="$(arg mav_name)/base_link"/>
     <param name="publish_debug_addresses" value="$(arg publish_debug_addresses)"/>
+    <rosparam if="$(arg offset_calibration)" param="overrides">{offset_calibration: {enabled: true}}</rosparam>
   </node>
 </launch>

@@ -9,6 +9,33 @@
 
 namespace passive_force_control::bridge {
 
+uint64_t VehicleLinkCounters::faults() const {
+  return state_malformed + state_invalid + rotor_speeds_malformed + rotor_speeds_invalid +
+         state_gaps + rotor_speeds_gaps + commands_rejected + commands_clamped;
+}
+
+std::array<NamedLinkCounter, 19> namedCounters(const VehicleLinkCounters& c) {
+  return {{{"states", c.states},
+           {"states_resent", c.states_resent},
+           {"state_resyncs", c.state_resyncs},
+           {"state_malformed", c.state_malformed},
+           {"state_invalid", c.state_invalid},
+           {"state_sequence_gaps", c.state_gaps},
+           {"state_missed", c.state_missed},
+           {"state_out_of_order", c.state_out_of_order},
+           {"rotor_speeds", c.rotor_speeds},
+           {"rotor_speeds_malformed", c.rotor_speeds_malformed},
+           {"rotor_speeds_invalid", c.rotor_speeds_invalid},
+           {"rotor_speeds_sequence_gaps", c.rotor_speeds_gaps},
+           {"rotor_speeds_missed", c.rotor_speeds_missed},
+           {"rotor_speeds_out_of_order", c.rotor_speeds_out_of_order},
+           {"world_status_malformed", c.world_status_malformed},
+           {"commands_sent", c.commands_sent},
+           {"commands_clamped", c.commands_clamped},
+           {"commands_rejected", c.commands_rejected},
+           {"commands_without_state", c.commands_without_state}}};
+}
+
 struct LcmVehicleLink::AtomicCounters {
   std::atomic<uint64_t> states{0}, states_resent{0}, state_resyncs{0}, state_malformed{0},
       state_invalid{0}, state_out_of_order{0};

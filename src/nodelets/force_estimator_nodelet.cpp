@@ -22,6 +22,7 @@
 #include "passive_force_control/RotorSpeeds.h"
 #include "passive_force_control/WrenchCovarianceStamped.h"
 #include "passive_force_control/estimation/estimator_monitor.h"
+#include "passive_force_control/estimation/hover_offset_calibration.h"
 #include "passive_force_control/estimation/usque_force_estimator.h"
 #include "passive_force_control/model/parameter_error.h"
 #include "passive_force_control/nodelet_support/nodelet_support.h"
@@ -69,6 +70,8 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
       pnh.getParam("publish_debug_addresses", publish_debug_addresses_);
       settings_.validate("~");
       estimator_ = std::make_unique<estimation::UsqueForceEstimator>(vehicle, params);
+      calibration_ = std::make_unique<estimation::HoverOffsetCalibration>(
+          estimation::HoverOffsetCalibrationParameters::fromYaml(config.reader()));
     } catch (const ParameterError& e) {
       error = e.what();
     }
@@ -100,6 +103,10 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
                  estimator_->parameters().force_model == estimation::ForceModel::kRandomWalk
                      ? "random walk (eq. 12)"
                      : "exponential decay (eq. 13)");
+    if (calibration_->phase() != estimation::HoverOffsetCalibration::Phase::kOff) {
+      NODELET_INFO("ForceEstimator %s: hover offset calibration on (no admittance FSM removes it)",
+                   mav_.c_str());
+    }
   }
 
   void onRotorSpeeds(const RotorSpeeds::ConstPtr& msg) {
@@ -188,7 +195,13 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     const model::RigidBodyState& s = estimator_->bodyState();
     const model::ExternalWrench& w = estimator_->wrench();
     const bool valid = estimator_->valid();
-    if (valid || settings_.publish_invalid_wrench) publishWrench(w, stamp);
+    const Eigen::Vector4d raw(w.force.x(), w.force.y(), w.force.z(), w.yaw_torque);
+    if (calibration_->step(stamp.toSec(), raw, valid, s.velocity, s.angular_velocity)) {
+      const Eigen::Vector4d& o = calibration_->offset();
+      NODELET_INFO("ForceEstimator %s: hover offset calibrated: F [%.3f %.3f %.3f] N, tau_z %.4f "
+                   "N m, subtracted from now on", mav_.c_str(), o[0], o[1], o[2], o[3]);
+    }
+    if (valid || settings_.publish_invalid_wrench) publishWrench(calibration_->corrected(raw), stamp);
     // The debug and visualisation outputs are built only for a listener (an inter-process
     // subscriber is counted too): on the vehicle nobody listens and they cost nothing.
     if (covariance_pub_.getNumSubscribers() > 0) publishCovariance(stamp);
@@ -220,12 +233,12 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     odometry_pub_.publish(nav_msgs::Odometry::ConstPtr(odometry));
   }
 
-  void publishWrench(const model::ExternalWrench& w, const ros::Time& stamp) {
+  void publishWrench(const Eigen::Vector4d& w, const ros::Time& stamp) {
     auto wrench = boost::make_shared<geometry_msgs::WrenchStamped>();
     wrench->header.stamp = stamp;
     wrench->header.frame_id = world_frame_;
-    tf2::toMsg(w.force, wrench->wrench.force);
-    wrench->wrench.torque.z = w.yaw_torque;  // about z_B; x, y stay 0 (paper IV)
+    tf2::toMsg(Eigen::Vector3d(w.head<3>()), wrench->wrench.force);
+    wrench->wrench.torque.z = w[3];  // about z_B; x, y stay 0 (paper IV)
     const geometry_msgs::WrenchStamped::ConstPtr out = wrench;
     wrench_pub_.publish(out);
     if (!publish_debug_addresses_) return;
@@ -242,7 +255,8 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     auto st = boost::make_shared<ForceEstimatorStatus>();
     st->header.stamp = stamp;
     st->header.frame_id = world_frame_;
-    fillForceEstimatorStatus(*estimator_, monitor_->totals(estimator_->counters()), st.get());
+    fillForceEstimatorStatus(*estimator_, monitor_->totals(estimator_->counters()), *calibration_,
+                             st.get());
     return st;
   }
 
@@ -253,6 +267,7 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     const estimation::EstimatorCounters c = monitor_->totals(estimator_->counters());
     stat.summary(static_cast<std::uint8_t>(h.level), h.summary);
     stat.add("validity", estimation::toString(validity));
+    stat.add("offset calibration", estimation::toString(calibration_->phase()));
     stat.add("odometry rate [Hz]", h.odometry_rate);
     stat.add("rotor_speeds rate [Hz]", h.rotor_rate);
     for (const auto& counter : estimation::namedCounters(c)) stat.add(counter.name, counter.value);
@@ -264,6 +279,7 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
   std::mutex mutex_;
   std::unique_ptr<estimation::UsqueForceEstimator> estimator_;
   std::unique_ptr<estimation::EstimatorMonitor> monitor_;
+  std::unique_ptr<estimation::HoverOffsetCalibration> calibration_;
   std::unique_ptr<nodelet_support::ComponentDiagnostics> diagnostics_;
   estimation::EstimatorOutputSettings settings_;
   std::string mav_, world_frame_, body_frame_;

@@ -3,7 +3,9 @@
 namespace passive_force_control {
 
 void fillForceEstimatorStatus(const estimation::UsqueForceEstimator& estimator,
-                              const estimation::EstimatorCounters& c, ForceEstimatorStatus* st) {
+                              const estimation::EstimatorCounters& c,
+                              const estimation::HoverOffsetCalibration& calibration,
+                              ForceEstimatorStatus* st) {
   st->validity = static_cast<std::uint8_t>(estimator.validity());
   st->valid = estimator.valid();
   if (estimator.initialized()) {
@@ -19,6 +21,9 @@ void fillForceEstimatorStatus(const estimation::UsqueForceEstimator& estimator,
   st->gap_resets = c.gap_resets;
   st->stale_rotor_steps = c.stale_rotor_steps;
   st->cholesky_failures = c.cholesky_failures;
+  // The message's CALIBRATION_* values follow HoverOffsetCalibration::Phase.
+  st->offset_calibration = static_cast<std::uint8_t>(calibration.phase());
+  for (int i = 0; i < 4; ++i) st->offset[i] = calibration.offset()[i];
 }
 
 }  // namespace passive_force_control

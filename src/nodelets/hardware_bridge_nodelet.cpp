@@ -4,9 +4,11 @@
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
+#include <sensor_msgs/TimeReference.h>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <memory>
@@ -54,6 +56,7 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
     lock.unlock();
     frame_child_ = mav_ + "/base_link";
     odom_pub_ = nh.advertise<nav_msgs::Odometry>("odometry", 10);
+    receipt_pub_ = nh.advertise<sensor_msgs::TimeReference>("odometry_receipt", 10);
     rotor_pub_ = nh.advertise<RotorSpeeds>("rotor_speeds", 10);
     command_sub_ = nh.subscribe("command/attitude_thrust", 10, &HardwareBridgeNodelet::onCommand,
                                 this, ros::TransportHints().tcpNoDelay());
@@ -131,6 +134,17 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
                                    odom.get());
     odom_pub_.publish(nav_msgs::OdometryConstPtr(odom));
     ++odometry_published_;
+    if (receipt_pub_.getNumSubscribers() > 0) publishReceipt(s);
+  }
+
+  /// When the odometry of stamp t reached the vehicle (the world time of its state packet):
+  /// what a judge needs to compare an estimate with a sensor at the time it was published.
+  void publishReceipt(const pfc_lcm::vehicle_state_t& s) {
+    sensor_msgs::TimeReferencePtr receipt(new sensor_msgs::TimeReference);
+    receipt->header.stamp = ros::Time(std::max(0.0, s.stamp));
+    receipt->time_ref = ros::Time(std::max(0.0, s.sent_time));
+    receipt->source = "world step";
+    receipt_pub_.publish(sensor_msgs::TimeReferenceConstPtr(receipt));
   }
 
   /// A re-sent state is not passed on, but the stream is alive.
@@ -218,9 +232,7 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     const bridge::VehicleLinkCounters c = link_->counters();
-    const uint64_t faults = c.state_malformed + c.state_invalid + c.rotor_speeds_malformed +
-                            c.rotor_speeds_invalid + c.state_gaps + c.rotor_speeds_gaps +
-                            c.commands_rejected + c.commands_clamped;
+    const uint64_t faults = c.faults();
     const bool new_faults = faults != faults_at_last_diag_;
     faults_at_last_diag_ = faults;
     if (!link_->hasState()) {
@@ -237,25 +249,7 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
     }
     stat.add("lcm_url", link_config_.url);
     stat.add("latest_step", link_->latestStep());
-    stat.add("states", c.states);
-    stat.add("states_resent", c.states_resent);
-    stat.add("state_resyncs", c.state_resyncs);
-    stat.add("state_malformed", c.state_malformed);
-    stat.add("state_invalid", c.state_invalid);
-    stat.add("state_sequence_gaps", c.state_gaps);
-    stat.add("state_missed", c.state_missed);
-    stat.add("state_out_of_order", c.state_out_of_order);
-    stat.add("rotor_speeds", c.rotor_speeds);
-    stat.add("rotor_speeds_malformed", c.rotor_speeds_malformed);
-    stat.add("rotor_speeds_invalid", c.rotor_speeds_invalid);
-    stat.add("rotor_speeds_sequence_gaps", c.rotor_speeds_gaps);
-    stat.add("rotor_speeds_missed", c.rotor_speeds_missed);
-    stat.add("rotor_speeds_out_of_order", c.rotor_speeds_out_of_order);
-    stat.add("world_status_malformed", c.world_status_malformed);
-    stat.add("commands_sent", c.commands_sent);
-    stat.add("commands_clamped", c.commands_clamped);
-    stat.add("commands_rejected", c.commands_rejected);
-    stat.add("commands_without_state", c.commands_without_state);
+    for (const auto& counter : bridge::namedCounters(c)) stat.add(counter.name, counter.value);
     stat.add("command_stamp_mismatch", command_stamp_mismatch_.load());
     stat.add("stale_events", stale_events_.load());
     stat.add("lcm_errors", lcm_errors_.load());
@@ -269,7 +263,7 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
   bridge::VehicleLinkConfig link_config_;
   double stale_timeout_ = 0.05, stale_wall_timeout_ = 1.0;
   std::unique_ptr<bridge::LcmVehicleLink> link_;
-  ros::Publisher odom_pub_, rotor_pub_;
+  ros::Publisher odom_pub_, rotor_pub_, receipt_pub_;
   ros::Subscriber command_sub_;
   std::mutex mutex_;  // held by the diagnostics timer
   std::unique_ptr<nodelet_support::ComponentDiagnostics> diagnostics_;

@@ -9,6 +9,7 @@
 #include <rosbag/exceptions.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/Imu.h>
+#include <sensor_msgs/TimeReference.h>
 #include <std_msgs/Float64MultiArray.h>
 #include <trajectory_msgs/MultiDOFJointTrajectory.h>
 #include <visualization_msgs/Marker.h>
@@ -97,6 +98,7 @@ const std::map<std::string, SubscribeFn>& registry() {
       entry<geometry_msgs::TwistStamped>(),
       entry<geometry_msgs::WrenchStamped>(),
       entry<sensor_msgs::Imu>(),
+      entry<sensor_msgs::TimeReference>(),
       entry<std_msgs::Float64MultiArray>(),
       entry<trajectory_msgs::MultiDOFJointTrajectory>(),
       entry<visualization_msgs::Marker>(),

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <atomic>
+#include <array>
 #include <cstdint>
 #include <memory>
 #include <string>
@@ -80,7 +81,17 @@ struct VehicleLinkCounters {
   uint64_t commands_clamped = 0;
   uint64_t commands_rejected = 0;
   uint64_t commands_without_state = 0;
+  /// Faults among them (bad packets, gaps, refused or clamped commands).
+  uint64_t faults() const;
 };
+
+/// A counter with its report name (the diagnostics key).
+struct NamedLinkCounter {
+  const char* name;
+  uint64_t value;
+};
+/// Every counter of `c` with its report name, in report order.
+std::array<NamedLinkCounter, 19> namedCounters(const VehicleLinkCounters& c);
 
 struct CommandResult {
   CommandCheck check = CommandCheck::kOk;
