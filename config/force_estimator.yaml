@@ -46,7 +46,7 @@ force_estimator:
 offset_calibration:
   enabled: false           # vehicle.launch: true exactly when no admittance FSM runs
   hover_speed: 0.15        # m/s, as the FSM's calibration
-  hover_rate: 0.3          # rad/s, |omega|
+  hover_rate: 1.0          # rad/s, |omega|: excludes manoeuvres, not gyro noise (VI: p99 0.38 rad/s in hover)
   max_offset_force: 3.0    # N: a larger |F| is a load or a contact (a 5 % mass error is ~0.8 N)
   max_offset_torque: 0.3   # N m
   hover_time: 1.0          # s

@@ -1,19 +1,19 @@
-<!-- Force-sensor experiment (paper VI-B, Fig. 5, Table I), closed loop in the MuJoCo world: one
-     Firefly hovers at 1.6 m on the LinearMpc (admittance off), VI state-estimate stand-in; a
-     nylon wire from its bottom is pulled by a scripted hand (scene hover_wire: down in z, then
-     sideways in x and in y). The hand prescribes a position, so the applied force is read from
-     ground truth (/ground_truth/<mav>/external_wrench) and compared with the ForceEstimator's
-     external_wrench. Ends by itself and writes OUT_DIR/metrics.json (rms_fx, rms_fy, rms_fz
-     [N], ...), OUT_DIR/force_accuracy.csv, OUT_DIR/force_accuracy.png and the bag.
-       roslaunch passive_force_control sim_force_accuracy.launch out_dir:=/tmp/fa seed:=3
-     The world is loaded by the driver only once the recorder and the vehicle stack are up. -->
+<!-- Force-sensor experiment (paper VI-B, Fig. 5, Table I), closed loop in the imperfect MuJoCo
+     world: one Firefly hovers at 1.6 m on the LinearMpc (admittance off, so the estimator removes
+     its own hover offset), VI state-estimate stand-in; a person pulls a nylon wire tied to a
+     force sensor at its bottom (scene force_accuracy: down in z, then 45 deg off vertical in x
+     and in y). The sensor is the reference: each estimate against its reading at the time the
+     estimate was published. Runs unpaced in whole-command lockstep, judged from the flight
+     recorders; ends by itself and writes OUT_DIR/metrics.json (rms_fx_N, rms_fy_N, rms_fz_N,
+     ...), force_accuracy.csv, force_accuracy.png, world.bag and MAV.bag.
+       roslaunch passive_force_control sim_force_accuracy.launch out_dir:=/tmp/fa seed:=3 -->
 <launch>
   <arg name="out_dir" default="$(find passive_force_control)/out/force_accuracy"/>
   <arg name="seed" default="1"/>
   <arg name="estimator" default="vi" doc="state estimate stand-in: vi (paper) or mocap"/>
   <arg name="rviz" default="false"/>
-  <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 4.0)" doc="lockstep pacing (results do not depend on it); above ~5 the bag recorder drops messages (estimate_coverage)"/>
-  <arg name="world_config" default="$(find passive_force_control)/config/scenes/hover_wire_periodic.yaml" doc="scene: vehicle start, wire, hand profile (repeating: the driver measures the first cycle after the recorder is up)"/>
+  <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 0.0)" doc="lockstep pacing: results do not depend on it; 0 = as fast as lockstep allows"/>
+  <arg name="world_config" default="$(find passive_force_control)/config/scenes/force_accuracy.yaml" doc="scene: vehicle start, wire, sensor, the person's pulls, the world's imperfections"/>
   <arg name="scenario_config" default="$(find passive_force_control)/config/scenarios/force_accuracy.yaml"/>
   <arg name="hover_position" default="[0.0, 0.0, 1.6]" doc="MPC reference (world, m)"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7691?ttl=0" doc="own port: runs in parallel with other scenarios"/>
@@ -26,7 +26,7 @@
   <arg name="mismatch_inertia" default=""/>
   <arg name="mismatch_thrust_constant" default=""/>
   <arg name="wire_length" default=""/>
-  <!-- The driver loads the world nodelet once the recorder and the vehicle stack are up. -->
+  <!-- The driver loads the world nodelet once the vehicle stack is up. -->
   <include file="$(find passive_force_control)/launch/world.launch">
     <arg name="mismatch" value="$(arg mismatch)"/>
     <arg name="mismatch_mass" value="$(arg mismatch_mass)"/>
@@ -40,6 +40,11 @@
     <arg name="lcm_url" value="$(arg lcm_url)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="record_bag" value="$(arg out_dir)/world.bag"/>
+    <arg name="record_topics" value="/ground_truth/$(arg mav_name)/odometry:nav_msgs/Odometry
+      /ground_truth/$(arg mav_name)/external_wrench:geometry_msgs/WrenchStamped
+      /ground_truth/$(arg mav_name)/force_sensor:geometry_msgs/WrenchStamped
+      /ground_truth/wire_tensions:std_msgs/Float64MultiArray"/>
   </include>
 
   <include file="$(find passive_force_control)/launch/vehicle.launch">
@@ -48,15 +53,10 @@
     <arg name="estimator" value="$(arg estimator)"/>
     <arg name="with_admittance" value="false"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
+    <arg name="record_bag" value="$(arg out_dir)/$(arg mav_name).bag"/>
+    <arg name="wait_for_first_reference" value="true"/>
   </include>
 
-  <include file="$(find passive_force_control)/launch/include/recorder.launch.xml">
-    <arg name="name" value="force_accuracy"/>
-    <arg name="out_dir" value="$(arg out_dir)"/>
-    <arg name="topics" value="
-      /ground_truth/$(arg mav_name)/odometry /ground_truth/$(arg mav_name)/external_wrench
-      /ground_truth/wire_tensions /$(arg mav_name)/external_wrench /$(arg mav_name)/odometry"/>
-  </include>
 
   <node pkg="passive_force_control" type="scenario_force_accuracy.py" name="force_accuracy_driver"
         output="screen" required="$(arg shutdown_at_end)">

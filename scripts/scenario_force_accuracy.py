@@ -1,28 +1,28 @@
 #!/usr/bin/env python3
-"""Driver of launch/sim_force_accuracy.launch: force-estimator accuracy (paper VI-B, Fig. 5,
-Table I).
+"""Driver and judge of launch/sim_force_accuracy.launch: force-estimator accuracy (paper VI-B,
+Fig. 5, Table I), measured the way the paper measured it.
 
-The vehicle hovers on the LinearMpc (admittance off, VI stand-in) while the world's scripted hand
-pulls a wire tied to its bottom. The hand moves a position, so the applied force is whatever the
-wire and the flight controller make of it: it is read from ground truth. This node sends the
-hover reference, loads the world once the recorder and the stack are up, runs until the hand's
-profile has ended (plus end_margin), stops the recorder and writes into ~out_dir:
+The vehicle hovers on the LinearMpc (admittance off, VI stand-in by default) in the imperfect
+world; a person pulls a nylon wire tied to a force sensor (OptoForce OMD-20-FE-200N-like) at its
+bottom. The reference is the sensor: each estimate is compared with the sensor's latest reading at
+the time the estimate was published (its odometry's receipt, so the VI latency counts), in the
+world axes, over [analysis_start, end]. With no admittance FSM on the vehicle, the estimator
+removes its own hover offset (offset_calibration in config/force_estimator.yaml).
 
-- rms_fx, rms_fy, rms_fz [N]: RMS of (estimate - truth) per world axis over every sample in
-  [analysis_start, end], the truth interpolated at each estimate's stamp (the estimate describes
-  the state at its stamp; with the VI stand-in that is ~15 ms before it is published). The
-  truth is the world's period-mean external force (docs/sim.md: the impulse of each 10 ms
-  control period over its length, placed at the middle of its period), averaged over
-  ~truth_average_window (centred, no lag): where the wire snaps taut it really bounces at
-  ~10 Hz, faster than the estimator's ~0.2 s force bandwidth (and than a force sensor's);
-- rms_fx_direct, ...: the same against the unaveraged period means (the bounce included);
-- rms_fx_pull, ...: the same over the samples where the wire pulls (|F_true| > threshold);
-- peak_true_fx_N, ...: largest |F_true| per axis (the pulls happened), estimate_coverage (the
-  fraction of 100 Hz estimate samples present: the estimator publishes only while valid);
-- hover_pos_rms_m: the true hover error, for context.
+All inputs are on sim time: the hover reference is latched before the world loads and the MPC
+answers no step before it (wait_for_first_reference); the pulls are the world's hand actor. The
+run is judged from the flight recorders (OUT_DIR/world.bag, OUT_DIR/<mav>.bag). Writes into
+~out_dir: metrics.json, force_accuracy.csv, force_accuracy.png.
+
+metrics.json: rms_f{x,y,z}_N (RMS error against the sensor), relative_rms_f* (RMS error / RMS
+sensor signal), peak_f*_N (largest |sensor| reading), rms_signal_f*_N, mean_error_f*_N;
+rms_f*_truth_N (the same estimates against the world's true wrench at their stamp: the estimator
+alone, without latency or sensor); calibrated_before_analysis (1 if the estimator's offset was
+calibrated before analysis_start), offset_f*_N; estimate_coverage; hover_pos_rms_m.
+`--help` prints this text.
 """
-import math
 import os
+import sys
 
 import numpy as np
 import rospy
@@ -32,173 +32,137 @@ from pfc_scenario import node
 from pfc_scenario import outputs
 from pfc_scenario import plots
 from pfc_scenario import scene
+from pfc_scenario import sensor_reference as sr
 from pfc_scenario import stack
 from pfc_scenario import trajectory as ptraj
 
 TAG = "force_accuracy"
-
-
-class HandCycle:
-    """The hand actor's keyframes: when the pulls start and end, and the repeat period."""
-
-    def __init__(self, world_config_path, target="hand"):
-        hand = scene.ActorProfile(world_config_path, target)
-        moving = np.nonzero(hand.moving())[0]
-        if len(moving) == 0:
-            raise RuntimeError("the hand never moves in %s" % world_config_path)
-        self.first_move = float(hand.times[moving[0]])
-        self.last_move = float(hand.times[moving[-1] + 1])
-        self.period = hand.period
-
-
-# The world's control period: each ground-truth force is the mean over the period that ends at
-# its stamp, so it belongs to the period's middle.
-CONTROL_PERIOD = 0.01
+CALIBRATION_DONE = 3  # ForceEstimatorStatus.CALIBRATION_DONE
 
 
 def main():
+    if "--help" in sys.argv or "-h" in sys.argv:
+        print(__doc__)
+        print("Private params: ~out_dir, ~mav_name, ~world_config, ~hover_position, ~hover_yaw,\n"
+              "~analysis_start, ~end_margin (config/scenarios/force_accuracy.yaml).")
+        return 0
     out_dir, mav = node.start_driver(TAG)
     world_config = rospy.get_param("~world_config")
     hover = node.position_param("hover_position", [0.0, 0.0, 1.6])
     yaw = float(node.checked_param("hover_yaw", 0.0, node.is_finite, "must be finite"))
-    analysis_start = float(rospy.get_param("~analysis_start", 2.0))
-    end_margin = float(rospy.get_param("~end_margin", 3.0))
-    pull_threshold = float(rospy.get_param("~pull_force_threshold", 0.5))
-    truth_window = float(rospy.get_param("~truth_average_window", 0.1))
-    recorder, bag_path = pbag.recorder_params(TAG, out_dir)
-    if not (analysis_start >= 0.0 and end_margin > 0.0 and pull_threshold > 0.0
-            and 0.0 <= truth_window <= 1.0):
-        raise RuntimeError("need analysis_start >= 0, end_margin > 0, pull_force_threshold > 0, "
-                           "0 <= truth_average_window <= 1 s")
-    hand = HandCycle(world_config)
-    duration = hand.last_move + end_margin
-    if analysis_start >= duration:
-        raise RuntimeError("analysis_start %.2f is after the end %.2f" % (analysis_start, duration))
-    if hand.period > 0.0 and duration > hand.period + hand.first_move:
-        raise RuntimeError("end_margin runs into the next cycle's pull (period %.1f s)" % hand.period)
+    analysis_start = float(node.checked_param("analysis_start", 5.0, node.is_positive, "must be > 0"))
+    end_margin = float(node.checked_param("end_margin", 3.0, node.is_positive, "must be > 0"))
+    hand = scene.ActorProfile(world_config, "hand")
+    moving = np.nonzero(hand.moving())[0]
+    if len(moving) == 0:
+        raise RuntimeError("the hand never moves in %s" % world_config)
+    first_pull = float(hand.times[moving[0]])
+    end_time = float(hand.times[moving[-1] + 1]) + end_margin
+    if not analysis_start <= first_pull:
+        raise RuntimeError("analysis_start %.2f s is after the hand's first move at %.2f s"
+                           % (analysis_start, first_pull))
     outputs.clear_stale_metrics(out_dir)
 
     pub = ptraj.hold_publisher(mav, "reference")  # the MPC's own input: admittance off
     pub.publish(ptraj.pose(hover, yaw, stamp=rospy.Time(0)))
-    truth_topic = "/ground_truth/%s/external_wrench" % mav
     stack.wait_for_vehicle_stack(mav, ("reference", "rotor_speeds", "command/attitude_thrust"),
-                                 recorder, truth_topic, publishers=(pub,))
-    # The world runs at many times real time from its first step: measure from the first pull
-    # cycle that starts after the recorder really receives every topic it records.
-    recorded = (truth_topic, "/%s/external_wrench" % mav, "/ground_truth/%s/odometry" % mav,
-                "/%s/odometry" % mav, "/ground_truth/wire_tensions")
-    with stack.loaded_world(TAG, recorder, recorded) as world:
-        now = rospy.Time.now().to_sec()
-        if hand.period > 0.0:
-            origin = math.ceil((now + 0.5 - analysis_start) / hand.period) * hand.period
-        elif now + 0.5 < analysis_start:
-            origin = 0.0
-        else:
-            raise RuntimeError("the recorder connected at %.2f s, after analysis_start, and the "
-                               "scene's hand profile does not repeat (period 0)" % now)
-        end_time = origin + duration
-        rospy.loginfo("%s: recording; cycle starts at %.2f s, running until %.2f s (sim)", TAG,
-                      origin, end_time)
-        finished = stack.run_until(end_time, world, TAG)
-    if not finished:
-        return
-    pbag.stop_recorder(recorder, bag_path)
-    metrics = analyse(bag_path, mav, hover, origin, analysis_start, duration, pull_threshold,
-                      truth_window, out_dir)
+                                 publishers=(pub,))
+    with stack.loaded_world(TAG, wait_for_clock=False) as world:
+        rospy.loginfo("%s: hover at %s, pulls from %.1f s, until %.1f s (sim)", TAG, hover,
+                      first_pull, end_time)
+        if not stack.run_until(end_time, world, TAG):
+            return 0
+    bags = pbag.close_flight_logs(pbag.flight_logs(out_dir, [mav]))
+    metrics = analyse(bags, mav, hover, analysis_start, end_time, out_dir)
     outputs.write_and_log_metrics(TAG, out_dir, metrics)
+    return 0
 
-def analyse(bag_path, mav, hover, origin, analysis_start, end_time, pull_threshold, truth_window,
-            out_dir):
-    """Times relative to the cycle start `origin` (sim time)."""
+
+def analyse(bags, mav, hover, analysis_start, end_time, out_dir):
     est_topic = "/%s/external_wrench" % mav
-    true_topic = "/ground_truth/%s/external_wrench" % mav
+    truth_topic = "/ground_truth/%s/external_wrench" % mav
+    sensor_topic = "/ground_truth/%s/force_sensor" % mav
     odom_topic = "/ground_truth/%s/odometry" % mav
-    force = lambda m: [m.wrench.force.x, m.wrench.force.y, m.wrench.force.z]  # noqa: E731
-    data = pbag.read_topics(bag_path, {
-        est_topic: force,
-        true_topic: force,
-        odom_topic: lambda m: [m.pose.pose.position.x, m.pose.pose.position.y,
-                               m.pose.pose.position.z],
+    receipt_topic = "/%s/odometry_receipt" % mav
+    status_topic = "/%s/force_estimator_status" % mav
+
+    def pose(m):
+        p, q = m.pose.pose.position, m.pose.pose.orientation
+        return [p.x, p.y, p.z, q.x, q.y, q.z, q.w]
+
+    data = pbag.read_topics(bags, {
+        est_topic: pbag.wrench_force, truth_topic: pbag.wrench_force,
+        sensor_topic: pbag.wrench_force, odom_topic: pose,
+        receipt_topic: lambda m: [m.time_ref.to_sec()],
+        status_topic: lambda m: [m.offset_calibration] + list(m.offset),
     })
-    t_true, f_true_src = data[true_topic]
+    for topic, (t, _) in data.items():
+        if len(t) < 100:
+            raise RuntimeError("the flight logs hold only %d messages on %s" % (len(t), topic))
     t_est, f_est = data[est_topic]
-    t_odom, p_odom = data[odom_topic]
-    t_true = t_true - origin - 0.5 * CONTROL_PERIOD  # a period mean describes its middle
-    t_est, t_odom = t_est - origin, t_odom - origin
-    if len(t_true) < 100 or len(t_est) < 100:
-        raise RuntimeError("too few samples in %s: %d truth, %d estimates"
-                           % (bag_path, len(t_true), len(t_est)))
-    if t_true[0] > analysis_start:
-        raise RuntimeError("the recording starts at %.2f s, after analysis_start" % t_true[0])
-    sel = (t_est >= analysis_start) & (t_est <= end_time)
-    t = t_est[sel]
-    f_est = f_est[sel]
-    f_direct = pbag.resample(t_true, f_true_src, t)
-    f_true = pbag.resample(t_true, pbag.centred_moving_average(t_true, f_true_src, truth_window), t)
-    p = pbag.resample(t_odom, p_odom, t)
-    ok = np.all(np.isfinite(f_true), axis=1) & np.all(np.isfinite(f_direct), axis=1)
-    t, f_est, f_true, f_direct, p = t[ok], f_est[ok], f_true[ok], f_direct[ok], p[ok]
-    err = f_est - f_true
-    rms = np.sqrt(np.mean(err ** 2, axis=0))
-    rms_direct = np.sqrt(np.mean((f_est - f_direct) ** 2, axis=0))
-    in_window = (t_true >= analysis_start) & (t_true <= end_time)
-    pulling = np.linalg.norm(f_true, axis=1) > pull_threshold
-    rms_pull = np.sqrt(np.mean(err[pulling] ** 2, axis=0)) if np.any(pulling) else rms * np.nan
-    expected = (end_time - analysis_start) * 100.0
-    metrics = {
-        "rms_fx": rms[0], "rms_fy": rms[1], "rms_fz": rms[2],
-        "rms_fx_direct": rms_direct[0], "rms_fy_direct": rms_direct[1],
-        "rms_fz_direct": rms_direct[2],
-        "truth_average_window_s": truth_window,
-        "rms_fx_pull": rms_pull[0], "rms_fy_pull": rms_pull[1], "rms_fz_pull": rms_pull[2],
-        "mean_error_fx": float(np.mean(err[:, 0])), "mean_error_fy": float(np.mean(err[:, 1])),
-        "mean_error_fz": float(np.mean(err[:, 2])),
-        "peak_true_fx_N": float(np.max(np.abs(f_true[:, 0]))),
-        "peak_true_fy_N": float(np.max(np.abs(f_true[:, 1]))),
-        "peak_true_fz_N": float(np.max(np.abs(f_true[:, 2]))),
-        "pull_fraction": float(np.mean(pulling)),
-        "estimate_coverage": min(len(t) / expected, 1.0),
-        "truth_coverage": min(np.count_nonzero(in_window) / expected, 1.0),
-        "samples": float(len(t)),
-        "hover_pos_rms_m": float(np.sqrt(np.mean(np.sum((p - np.asarray(hover)) ** 2, axis=1)))),
-        "cycle_start_s": origin,
-        "analysis_start_s": analysis_start,
-        "analysis_end_s": end_time,
-    }
+    t_odom, odom = data[odom_topic]
+    t_sensor, f_sensor = data[sensor_topic]
+    t_receipt, receipt = data[receipt_topic]
+    t_status, status = data[status_topic]
+    published = sr.publish_times(t_est, t_receipt, receipt[:, 0])
+    sensor_world = sr.sensor_in_world(t_sensor, f_sensor, t_odom, odom[:, 3:7])
+    c = sr.compare(published, f_est, t_sensor, sensor_world, (analysis_start, end_time))
+    if len(c["t"]) < 100:
+        raise RuntimeError("only %d estimates in the analysis window" % len(c["t"]))
+    metrics = sr.metrics(c)
+    # The estimator alone: the same estimates against the true period-mean wrench at their stamp
+    # (a period mean describes the middle of its 10 ms period).
+    t_true, f_true = data[truth_topic]
+    in_window = (t_est >= analysis_start) & (t_est <= end_time)
+    truth_at_stamp = pbag.resample(t_true - 0.005, f_true, t_est[in_window])
+    ok = np.all(np.isfinite(truth_at_stamp), axis=1)
+    rms_truth = np.sqrt(np.mean((f_est[in_window][ok] - truth_at_stamp[ok]) ** 2, axis=0))
+    done = t_status[status[:, 0] == CALIBRATION_DONE]
+    offset = status[-1, 1:4]
+    p = pbag.resample(t_odom, odom[:, :3], c["t"])
+    metrics.update({
+        "rms_fx_truth_N": float(rms_truth[0]), "rms_fy_truth_N": float(rms_truth[1]),
+        "rms_fz_truth_N": float(rms_truth[2]),
+        "calibrated_before_analysis": float(len(done) > 0 and done[0] <= analysis_start),
+        "calibration_done_s": float(done[0]) if len(done) else float("nan"),
+        "offset_fx_N": float(offset[0]), "offset_fy_N": float(offset[1]),
+        "offset_fz_N": float(offset[2]),
+        "estimate_coverage": min(len(c["t"]) / ((end_time - analysis_start) * 100.0), 1.0),
+        "hover_pos_rms_m": float(np.sqrt(np.nanmean(np.sum((p - np.asarray(hover)) ** 2,
+                                                           axis=1)))),
+        "analysis_start_s": analysis_start, "analysis_end_s": end_time,
+    })
     outputs.drop_non_finite(metrics, TAG)
-    cols = {"t": t}
+    cols = {"t_published": c["t"]}
     for j, axis in enumerate("xyz"):
-        cols["force_true_" + axis] = f_true[:, j]
+        cols["force_sensor_" + axis] = c["sensor"][:, j]
     for j, axis in enumerate("xyz"):
-        cols["force_true_period_mean_" + axis] = f_direct[:, j]
-    for j, axis in enumerate("xyz"):
-        cols["force_est_" + axis] = f_est[:, j]
-    for j, axis in enumerate("xyz"):
-        cols["position_" + axis] = p[:, j]
+        cols["force_est_" + axis] = c["estimate"][:, j]
     outputs.write_csv(os.path.join(out_dir, "force_accuracy.csv"), cols)
-    plot(out_dir, t, f_true, f_direct, f_est, rms, truth_window)
+    plot(out_dir, c, metrics)
     return metrics
 
 
-def plot(out_dir, t, f_true, f_direct, f_est, rms, truth_window):
+# The paper's Table I (VI-B), drawn beside the measured RMS.
+TABLE_I = {"x": 0.43, "y": 0.49, "z": 0.57}
+
+
+def plot(out_dir, c, m):
     plt = outputs.figure()
     fig, axes = plt.subplots(3, 1, figsize=(10, 8), sharex=True)
     for j, axis in enumerate("xyz"):
         ax = axes[j]
-        ax.plot(t, f_direct[:, j], color="0.75", lw=0.6, label="true, 10 ms period means")
-        ax.plot(t, f_true[:, j], "k", lw=1.0, label="true, %.2f s mean" % truth_window)
-        ax.plot(t, f_est[:, j], "C%d" % j, lw=0.8, label="estimated")
+        ax.plot(c["t"], c["sensor"][:, j], "k", lw=1.0, label="force sensor (world axes)")
+        ax.plot(c["t"], c["estimate"][:, j], "C%d" % j, lw=0.8, label="estimated, at publish time")
         ax.set_ylabel("F_%s [N]" % axis)
-        ax.set_title("RMS error %.3f N" % rms[j], fontsize=9, loc="right")
+        ax.set_title("RMS error %.3f N (paper Table I: %.2f N)"
+                     % (m["rms_f%s_N" % axis], TABLE_I[axis]), fontsize=9, loc="right")
         ax.grid(True)
         ax.legend(loc="upper left", fontsize=8)
-    axes[-1].set_xlabel("time from the cycle start [s]")
-    fig.suptitle("force_accuracy (paper VI-B, Fig. 5): hover, wire pulled by the hand")
+    axes[-1].set_xlabel("sim time [s]")
+    fig.suptitle("force_accuracy (paper VI-B, Fig. 5): hover, wire pulled by a person")
     plots.save_figure(fig, out_dir, "force_accuracy.png", dpi=100)
 
 
 if __name__ == "__main__":
-    try:
-        main()
-    except rospy.ROSInterruptException:
-        pass
+    sys.exit(node.run_main(main) or 0)

@@ -1,5 +1,9 @@
+# The default scene, in the imperfect world (docs/sim.md, "The imperfect world"): model
+# mismatch, a realistic state-estimate stand-in, the autopilot on its own IMU, hardware-like
+# rotor readings, battery sag, nylon wires (and a person's arm where a hand acts). The ideal
+# twin, for comparison: world_config:=$(find passive_force_control)/config/scenes/ideal/leash_drag.yaml
 # Drone on a leash, the drag (paper VI-D), for launch/sim_leash.launch. The world's
-# leash model (sim/models/leash.xml: a 1 m string from the vehicle's bottom to a mocap "hand").
+# leash model (sim/models/leash_person.xml: a 1 m string from the vehicle's bottom to a mocap "hand").
 # The vehicle hovers at (0, 0, 1.6); the hand holds the string nearly taut (0.93 m horizontal,
 # 0.35 m below the vehicle's bottom) along the drag direction, then at t = 12 s walks 2 m along
 # x and 1 m along y (2.236 m straight, cosine speed profile, mean 0.6 m/s, peak
@@ -9,19 +13,27 @@
 # last keyframes of the moving part), so a changed profile changes the metrics' windows with it.
 # Regenerate with other numbers by editing the keyframes (times strictly increasing, values in m).
 world:
-  scene: ../../sim/models/leash.xml
+  scene: ../../sim/models/leash_person.xml
   firefly_parameters: ../firefly.yaml
   seed: 1
   vehicles:
     - {name: firefly1, airborne: true, initial_position: [0.0, 0.0, 1.6]}
-  estimator: {type: vi}
-  rotor_speed_noise: 2.0
-  mismatch: {mass: 0.0, inertia: 0.0, thrust_constant: 0.0}
+  # --- imperfections (docs/sim.md) ---
+  mismatch: {mass: 0.045, inertia: 0.05, thrust_constant: -0.04, rotor_drag: 0.10,
+             motor_time_constant: -0.2}
+  estimator: {type: vi, preset: realistic}
+  imu: {enabled: true, gyro_initial_bias: 0.002}   # ADIS16448 noise densities (defaults)
+  rotor_speed_noise: 2.0            # rad/s
+  rotor_speed_quantization: 4.0     # rad/s
+  rotor_speed_rate: 50.0            # Hz
+  battery_sag: 0.03                 # thrust lost per 10 min
+  force_sensor: {rate: 100.0, filter_cutoff: 15.0}   # OMD-20-FE-200N as the ROS drivers run it
   wires:
-    - {name: leash, length: 1.0}
+    - {name: leash, length: 1.0, stiffness: 1963, damping: 3.1}
   actors:
     - kind: hand
       target: hand
+      arm: {mass: 0.55, stiffness: 135.0, damping: 6.5}   # a person (van Beek et al. 2015)
       profile:
         times:  [0.000, 12.000, 12.098, 12.196, 12.294, 12.392, 12.490, 12.588, 12.687, 12.785, 12.883, 12.981, 13.079, 13.177, 13.275, 13.373, 13.471, 13.569, 13.667, 13.765, 13.863, 13.961, 14.060, 14.158, 14.256, 14.354, 14.452, 14.550, 14.648, 14.746, 14.844, 14.942, 15.040, 15.138, 15.236, 15.334, 15.433, 15.531, 15.629, 15.727, 18.727, 19.727]
         values: [[0.8318, 0.4159, 1.20],

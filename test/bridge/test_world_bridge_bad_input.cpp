@@ -362,7 +362,7 @@ TEST(WorldBadInput, MismatchFractionOutsideRangeIsRefusedNamingTheKey) {
   ros::param::set("/good_override_world/mismatch", 0.2);
   ros::param::set("/good_override_world/estimator", std::string("vi"));
   EXPECT_TRUE(loadWorld("/good_override_world",
-                        std::string(PFC_SOURCE_DIR) + "/config/scenes/imperfect/mpc_hover.yaml"));
+                        std::string(PFC_SOURCE_DIR) + "/config/scenes/mpc_hover.yaml"));
   // The switch to vi keeps the scene's realistic preset; mismatch then mismatch_mass apply.
   EXPECT_TRUE(waitFor([] {
     return loggedAll({"estimator vi (realistic)",

@@ -141,7 +141,7 @@ TEST(Autopilot, FailsafeHoldsLevelThenDescendsSlowly) {
 
 TEST(Autopilot, LatentViEstimatesDoNotTripTheFailsafe) {
   // Lockstep with VI: every command answers an estimate 15 ms old and is stamped with it.
-  WorldConfig config = sceneConfig("transport.yaml");
+  WorldConfig config = sceneConfig("ideal/transport.yaml");
   MujocoWorld world(config);
   const double weight = world.nominalParameters().totalMass() * 9.81;
   for (int k = 0; k < 300; ++k) {

@@ -22,7 +22,7 @@ using testing::SimplePositionController;
 // `steps` control periods and logs every truth and estimate number.
 std::vector<double> flyTransport(std::uint64_t seed, int steps, std::vector<double>* estimates,
                                  bool imperfect = false) {
-  WorldConfig config = sceneConfig("transport.yaml");
+  WorldConfig config = sceneConfig("ideal/transport.yaml");
   config.seed = seed;
   if (imperfect) {
     // Every imperfection of the world on at once (jumps too, often).
@@ -122,7 +122,7 @@ TEST(Determinism, OtherSeedOtherNoise) {
 
 TEST(Determinism, TransportLiftsThePayload) {
   // The log of the deterministic run is physics, not zeros: both wires taut, tube in the air.
-  WorldConfig config = sceneConfig("transport.yaml");
+  WorldConfig config = sceneConfig("ideal/transport.yaml");
   MujocoWorld world(config);
   std::vector<SimplePositionController> controllers(
       2, SimplePositionController(world.nominalParameters().totalMass() + 0.185));

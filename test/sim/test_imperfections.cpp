@@ -303,10 +303,11 @@ TEST(Imperfections, ForceSensorReadsTheWirePullInBodyAxes) {
 }
 
 TEST(Imperfections, EveryImperfectSceneLoadsAndFlies) {
-  for (const char* name : {"hover_wire_periodic", "mpc_hover", "landing_pad", "leash_drag",
+  // The scenario scenes are the imperfect world by default.
+  for (const char* name : {"force_accuracy", "mpc_hover", "landing_pad", "leash_drag",
                            "transport", "wall_runup"}) {
     SCOPED_TRACE(name);
-    const WorldConfig config = sceneConfig(std::string("imperfect/") + name + ".yaml");
+    const WorldConfig config = sceneConfig(std::string(name) + ".yaml");
     EXPECT_TRUE(config.imu.enabled);
     EXPECT_GT(config.battery_sag, 0.0);
     EXPECT_NE(config.mismatch.thrust_constant, 0.0);

@@ -44,7 +44,7 @@ TEST(WorldPhysics, HangingWeightWireTensionEqualsWeight) {
 }
 
 TEST(WorldPhysics, SlackWireCarriesNothing) {
-  MujocoWorld world(sceneConfig("transport.yaml"));
+  MujocoWorld world(sceneConfig("ideal/transport.yaml"));
   for (int k = 0; k < 20; ++k) {
     for (int i = 0; i < 2; ++i) {
       world.setCommand(i, AttitudeThrustCommand{0, 0, 0, 1.53 * 9.81}, world.time());

@@ -14,7 +14,7 @@ namespace passive_force_control::estimation {
 struct HoverOffsetCalibrationParameters {
   bool enabled = false;
   double hover_speed = 0.15;       // m/s: |v| below this counts as hovering
-  double hover_rate = 0.3;         // rad/s: |omega| below this counts as hovering
+  double hover_rate = 1.0;         // rad/s: |omega| below this counts as hovering
   double max_offset_force = 3.0;   // N: a larger |F| is a load or a contact, not a model error
   double max_offset_torque = 0.3;  // N m, same for |tau_z|
   double hover_time = 1.0;         // s hovering before the averaging starts

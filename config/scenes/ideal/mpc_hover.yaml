@@ -1,7 +1,5 @@
-# The imperfect twin of ../mpc_hover.yaml (docs/sim.md, "The imperfect world"): the same
-# scene with model mismatch, a realistic mocap stand-in, the autopilot on its own IMU,
-# hardware-like rotor readings, battery sag, nylon wires. Run a scenario in it with
-#   world_config:=$(find passive_force_control)/config/scenes/imperfect/mpc_hover.yaml
+# The ideal twin of ../mpc_hover.yaml: the flight code's model exactly, white-noise stand-ins, the
+# autopilot on true attitude, stiff wires. For comparisons and tests of the ideal world only.
 # sim_hover (linear MPC closed loop, launch/sim_hover.launch): one Firefly takes off from the
 # floor, hovers at 1.6 m, flies a 1 m step in x and is pulled sideways with 2 N.
 # The hover_wire scene's wire goes to a position-scripted hand, so through it the world can
@@ -17,18 +15,12 @@ world:
     - name: firefly1
       airborne: false                 # on the floor, rotors at rest
       initial_position: [0.0, 0.0, 0.05]
-  # --- imperfections (docs/sim.md) ---
-  mismatch: {mass: 0.045, inertia: 0.05, thrust_constant: -0.04, rotor_drag: 0.10,
-             motor_time_constant: -0.2}
-  estimator: {type: mocap, preset: realistic}
-  imu: {enabled: true, gyro_initial_bias: 0.002}   # ADIS16448 noise densities (defaults)
-  rotor_speed_noise: 2.0            # rad/s
-  rotor_speed_quantization: 4.0     # rad/s
-  rotor_speed_rate: 50.0            # Hz
-  battery_sag: 0.03                 # thrust lost per 10 min
-  force_sensor: {rate: 100.0, filter_cutoff: 15.0}   # OMD-20-FE-200N as the ROS drivers run it
+  estimator:
+    type: mocap                       # sim_hover.launch estimator:=mocap|vi overrides
+  rotor_speed_noise: 2.0
+  mismatch: {mass: 0.0, inertia: 0.0, thrust_constant: 0.0}
   wires:
-    - {name: wire, length: 4.0, stiffness: 491, damping: 0.8}
+    - {name: wire, length: 4.0}
   actors:
     - kind: wind
       target: firefly1
