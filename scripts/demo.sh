@@ -30,9 +30,10 @@ g = lambda k: m.get(k, float("nan"))
 done = "COMPLETED" if m.get("completed") == 1 else "NOT completed"
 print("[demo] transport %s: the slave followed the master through the tube alone (no link)." % done)
 rows = [
-    ("slave altitude loss (m)", "%.3f" % g("slave_altitude_loss_m"),
-     "F_z/k_z = %.3f predicted; the paper: the slave sinks by F_z/k_z" % g("predicted_altitude_loss_m")),
-    ("  error vs F_z/k_z (m)", "%.3f" % g("altitude_loss_prediction_error_m"), "-"),
+    ("slave altitude loss, carry (m)", "%.3f" % g("slave_altitude_loss_m"),
+     "F_z/k_z = %.3f from the true wire force; the paper: the slave sinks by F_z/k_z"
+     % g("predicted_altitude_loss_m")),
+    ("  error vs F_z/k_z", "%.0f %%" % (100 * g("altitude_loss_relative_error")), "-"),
     ("slave force estimate RMS error (N)", "%.2f" % g("slave_force_rms_error_N"),
      "- (vs world truth in the carry; the paper's Table I is a hover against a force sensor)"),
     ("payload path RMS (m)", "%.2f" % g("payload_path_rms_m"), "- (Fig. 9-10: paths)"),

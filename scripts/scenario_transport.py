@@ -180,19 +180,34 @@ def analyse(cfg, schedule, bag_path, out_dir, k_z):
     metrics["max_wire_tension_N"] = float(np.max(ten)) if ten.size else 0.0
     metrics["max_tilt_deg"] = float(max(np.nanmax(truth[n][:, 3]) for n in names))
 
-    w0, w1 = schedule.carry_window
-    win = (t_grid >= w0) & (t_grid <= w1)
+    # The carry: from the start of the master's path to the end (the payload moving). The
+    # static hover after the lift (schedule.carry_window) is kept as lift_hover_* for context.
+    windows = {"": (t_grid >= schedule.path_start) & (t_grid <= schedule.end),
+               "lift_hover_": (t_grid >= schedule.carry_window[0]) &
+                              (t_grid <= schedule.carry_window[1])}
+    metrics["carry_window_start_s"] = float(schedule.path_start - schedule.t0)
+    metrics["carry_window_end_s"] = float(schedule.end - schedule.t0)
     collided = False
     for i, s in enumerate(slaves):
         sfx = "" if len(slaves) == 1 else "_%d" % (i + 1)
-        loss = desired[s][win, 2] - truth[s][win, 2]
-        metrics["slave_altitude_loss_m" + sfx] = float(np.nanmean(loss))
-        # FSM wrench (estimate - calibrated offset) in z predicts the loss: -F_z / k_z.
-        metrics["predicted_altitude_loss_m" + sfx] = float(np.nanmean(-status[s][win, 3]) / k_z)
-        metrics["altitude_loss_prediction_error_m" + sfx] = abs(
-            metrics["slave_altitude_loss_m" + sfx] - metrics["predicted_altitude_loss_m" + sfx])
-        metrics["slave_force_rms_error_N" + sfx] = float(np.sqrt(np.nanmean(
-            np.sum((est[s][win, :3] - gt_w[s][win, :3]) ** 2, axis=1))))
+        for prefix, win in windows.items():
+            loss = float(np.nanmean(desired[s][win, 2] - truth[s][win, 2]))
+            # The slave's spring k_z holds e_z = F_z / k_z: predicted from the TRUE wire force.
+            predicted = float(np.nanmean(-gt_w[s][win, 2]) / k_z)
+            metrics[prefix + "slave_altitude_loss_m" + sfx] = loss
+            metrics[prefix + "predicted_altitude_loss_m" + sfx] = predicted
+            metrics[prefix + "altitude_loss_prediction_error_m" + sfx] = abs(loss - predicted)
+            metrics[prefix + "altitude_loss_relative_error" + sfx] = (
+                abs(loss - predicted) / abs(predicted) if predicted != 0.0 else float("inf"))
+            # The force the slave acts on (estimate - its FSM's calibrated offset, the paper's
+            # offset removal) against the truth; the raw estimate carries the model mismatch.
+            metrics[prefix + "slave_force_rms_error_N" + sfx] = float(np.sqrt(np.nanmean(
+                np.sum((status[s][win, 1:4] - gt_w[s][win, :3]) ** 2, axis=1))))
+            metrics[prefix + "slave_raw_force_rms_error_N" + sfx] = float(np.sqrt(np.nanmean(
+                np.sum((est[s][win, :3] - gt_w[s][win, :3]) ** 2, axis=1))))
+        # What the slave itself believes (FSM wrench = estimate - calibrated offset), for context.
+        metrics["predicted_altitude_loss_from_estimate_m" + sfx] = float(
+            np.nanmean(-status[s][windows[""], 3]) / k_z)
         engaged = status[s][:, 0]
         metrics["slave_engaged_fraction" + sfx] = float(np.nanmean(np.round(engaged[carry]) == 2))
         collided = collided or bool(np.any(np.round(engaged) == 3))

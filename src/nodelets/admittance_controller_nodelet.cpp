@@ -1,10 +1,9 @@
 // AdmittanceController: thin ROS wrapper of admittance::AdmittanceRunner (paper V).
 // external_wrench + desired_pose | desired_trajectory + odometry -> reference (one per wrench
-// sample), status, diagnostics (rviz markers: VehicleMarkers); services ~engage, ~disengage,
-// ~recalibrate, ~reset. The logic is in the core; this file converts, publishes, logs, diagnoses.
-// With ~chain_lockstep every step the estimator reports (force_estimator_status stamped k) gets
-// exactly one reference stamped k, and the stale hold runs on those stamps, not on a timer
-// (docs/bridge.md "Protocol").
+// sample), coupling (the MPC's), status, diagnostics; services ~engage, ~disengage, ~recalibrate,
+// ~reset. The logic is in the core; this file converts, publishes, logs, diagnoses. With
+// ~chain_lockstep every estimator step (force_estimator_status stamped k) gets exactly one
+// reference stamped k; the stale hold runs on those stamps (docs/bridge.md "Protocol").
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/WrenchStamped.h>
 #include <nav_msgs/Odometry.h>
@@ -24,7 +23,6 @@
 #include <vector>
 
 #include "admittance_status_message.h"
-#include "passive_force_control/AdmittanceStatus.h"
 #include "passive_force_control/ForceEstimatorStatus.h"
 #include "passive_force_control/admittance/admittance_runner.h"
 #include "passive_force_control/model/parameter_error.h"
@@ -81,6 +79,7 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
 
     reference_pub_ = nh.advertise<geometry_msgs::PoseStamped>("reference", 10);
     status_pub_ = nh.advertise<AdmittanceStatus>("status", 10);
+    coupling_pub_ = nh.advertise<AdmittanceCoupling>("coupling", 10);
     const auto hints = ros::TransportHints().tcpNoDelay();
     using Self = AdmittanceControllerNodelet;
     subs_.push_back(nh.subscribe("external_wrench", 10, &Self::onWrench, this, hints));
@@ -204,6 +203,11 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
     reference_pub_.publish(geometry_msgs::PoseStamped::ConstPtr(ref));
     // The status is for an operator or a test; unheard it is not built (~commands still send it).
     if (status_pub_.getNumSubscribers() > 0) publishStatus(stamp);
+    if (coupling_pub_.getNumSubscribers() == 0) return;
+    auto coupling = boost::make_shared<AdmittanceCoupling>();
+    coupling->header = ref->header;
+    fillAdmittanceCoupling(*runner_, coupling.get());
+    coupling_pub_.publish(AdmittanceCoupling::ConstPtr(coupling));
   }
 
   void publishStatus(const ros::Time& stamp) {
@@ -284,7 +288,7 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
   std::string mav_;
   std::array<double, static_cast<int>(admittance::AdmittanceLogKind::kCount)> last_logged_{};
 
-  ros::Publisher reference_pub_, status_pub_;
+  ros::Publisher reference_pub_, status_pub_, coupling_pub_;
   std::vector<ros::Subscriber> subs_;
   std::vector<ros::ServiceServer> services_;
   ros::Timer watchdog_;

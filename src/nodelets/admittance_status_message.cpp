@@ -32,4 +32,16 @@ void fillAdmittanceStatus(const admittance::AdmittanceRunner& runner, Admittance
   s->stale_events = n.stale_events;
 }
 
+void fillAdmittanceCoupling(const admittance::AdmittanceRunner& runner, AdmittanceCoupling* m) {
+  const admittance::AdmittanceController& c = runner.controller();
+  m->engaged = c.fsm().state() == admittance::AdmittanceState::kEngaged;
+  for (int i = 0; i < 3; ++i) {
+    m->axis_enabled[i] = c.parameters().axes[i].enabled;
+    m->force_offset[i] = c.fsm().bias()[i];
+    m->offset[i] = c.axis(i).offset();
+    m->offset_rate[i] = c.axis(i).rate();
+    m->admitted_force[i] = c.output().admitted_wrench[i];
+  }
+}
+
 }  // namespace passive_force_control

@@ -12,16 +12,16 @@ void fillAttitudeThrust(const mpc::AttitudeThrustCommand& cmd, const ros::Time& 
   out->thrust = cmd.thrust;
 }
 
-mpc::AdmittanceCoupling couplingFromStatus(const AdmittanceStatus& msg,
-                                           const mpc::AdmittanceCoupling& model) {
+mpc::AdmittanceCoupling couplingFromMsg(const AdmittanceCoupling& msg,
+                                        const mpc::AdmittanceCoupling& model) {
   mpc::AdmittanceCoupling state = model;
-  state.engaged = msg.state == AdmittanceStatus::ENGAGED;
+  state.engaged = msg.engaged;
   for (int i = 0; i < 3; ++i) {
     state.axis_enabled[i] = msg.axis_enabled[i];
-    state.force_offset[i] = msg.wrench_offset[i];
+    state.force_offset[i] = msg.force_offset[i];
     state.offset[i] = msg.offset[i];
     state.offset_rate[i] = msg.offset_rate[i];
-    state.admitted_force[i] = msg.admitted_wrench[i];
+    state.admitted_force[i] = msg.admitted_force[i];
   }
   state.time = msg.header.stamp.toSec();
   return state;

@@ -8,7 +8,7 @@
 
 #include <string>
 
-#include "passive_force_control/AdmittanceStatus.h"
+#include "passive_force_control/AdmittanceCoupling.h"
 #include "passive_force_control/AttitudeThrust.h"
 #include "passive_force_control/mpc/linear_mpc_supervisor.h"
 #include "passive_force_control/mpc/reference_pairing.h"
@@ -38,8 +38,8 @@ void fillPredictedPath(const Points& points, double dt, const ros::Time& stamp,
 
 /// The admittance's state for the MPC (docs/control_design.md): `model` (its axes, from its
 /// configuration) with the engaged flag, enabled axes, offsets and admitted force of `msg`.
-mpc::AdmittanceCoupling couplingFromStatus(const AdmittanceStatus& msg,
-                                           const mpc::AdmittanceCoupling& model);
+mpc::AdmittanceCoupling couplingFromMsg(const AdmittanceCoupling& msg,
+                                        const mpc::AdmittanceCoupling& model);
 
 void diagnoseLinearMpc(const mpc::LinearMpcSupervisor& supervisor,
                        const mpc::ReferencePairing& pairing,

@@ -23,7 +23,7 @@
 
 #include "linear_mpc_configuration.h"
 #include "linear_mpc_messages.h"
-#include "passive_force_control/AdmittanceStatus.h"
+#include "passive_force_control/AdmittanceCoupling.h"
 #include "passive_force_control/AttitudeThrust.h"
 #include "passive_force_control/model/parameter_error.h"
 #include "passive_force_control/mpc/linear_mpc_supervisor.h"
@@ -77,7 +77,7 @@ class LinearMpcNodelet : public nodelet::Nodelet {
     }
     if (params.disturbance_source == mpc::DisturbanceSource::kObserver &&
         params.admittance_known_force) {
-      admittance_sub_ = nh.subscribe("status", 10, &LinearMpcNodelet::onAdmittanceStatus, this);
+      admittance_sub_ = nh.subscribe("coupling", 10, &LinearMpcNodelet::onCoupling, this);
     }
     watchdog_ = nh.createTimer(ros::Duration(1.0 / supervisor_->safety().failsafe_rate),
                                &LinearMpcNodelet::onWatchdog, this);
@@ -167,13 +167,13 @@ class LinearMpcNodelet : public nodelet::Nodelet {
     supervisor_->mpc().setMeasuredForce(force, msg->header.stamp.toSec());
   }
 
-  void onAdmittanceStatus(const AdmittanceStatusConstPtr& msg) {
+  void onCoupling(const AdmittanceCouplingConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    const mpc::AdmittanceCoupling state = couplingFromStatus(*msg, admittance_);
+    const mpc::AdmittanceCoupling state = couplingFromMsg(*msg, admittance_);
     if (msg->header.stamp.isZero() || !supervisor_->mpc().setAdmittanceState(state)) {
-      supervisor_->countRejectedWrench("admittance status not finite or unstamped");
+      supervisor_->countRejectedWrench("admittance coupling not finite or unstamped");
       NODELET_WARN_THROTTLE(kThrottle,
-                            "%s: admittance status refused (NaN/Inf offset or zero stamp); the "
+                            "%s: admittance coupling refused (NaN/Inf offset or zero stamp); the "
                             "observer carries the whole force",
                             mav_.c_str());
     }

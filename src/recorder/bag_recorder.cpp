@@ -23,6 +23,7 @@
 #include <map>
 #include <type_traits>
 
+#include "passive_force_control/AdmittanceCoupling.h"
 #include "passive_force_control/AdmittanceStatus.h"
 #include "passive_force_control/AttitudeThrust.h"
 #include "passive_force_control/ForceEstimatorStatus.h"
@@ -105,6 +106,7 @@ const std::map<std::string, SubscribeFn>& registry() {
       entry<visualization_msgs::MarkerArray>(),
       entry<diagnostic_msgs::DiagnosticArray>(),
       entry<rosgraph_msgs::Clock>(),
+      entry<AdmittanceCoupling>(),
       entry<AdmittanceStatus>(),
       entry<AttitudeThrust>(),
       entry<ForceEstimatorStatus>(),
