@@ -2,8 +2,11 @@
 
 #include <cmath>
 #include <limits>
+#include <set>
+#include <string>
 
 #include "passive_force_control/bridge/lcm_channels.h"
+#include "passive_force_control/bridge/lcm_vehicle_link.h"
 #include "passive_force_control/bridge/message_checks.h"
 #include "passive_force_control/model/parameter_error.h"
 
@@ -199,4 +202,31 @@ TEST(LcmChannels, NamesAndCommandChannelParsing) {
   EXPECT_TRUE(pfc::isValidVehicleName("firefly_2"));
   EXPECT_FALSE(pfc::isValidVehicleName(""));
   EXPECT_FALSE(pfc::isValidVehicleName("fire/fly"));
+}
+
+// The diagnostics' names of the link counters: every counter once, under a distinct name, and
+// faults() sums exactly the fault counters.
+TEST(VehicleLinkCounters, EveryCounterIsNamedOnceAndFaultsSumTheFaults) {
+  passive_force_control::bridge::VehicleLinkCounters c;
+  uint64_t* fields[] = {&c.states, &c.states_resent, &c.state_resyncs, &c.state_malformed,
+                        &c.state_invalid, &c.state_gaps, &c.state_missed, &c.state_out_of_order,
+                        &c.rotor_speeds, &c.rotor_speeds_malformed, &c.rotor_speeds_invalid,
+                        &c.rotor_speeds_gaps, &c.rotor_speeds_missed,
+                        &c.rotor_speeds_out_of_order, &c.world_status_malformed, &c.commands_sent,
+                        &c.commands_clamped, &c.commands_rejected, &c.commands_without_state};
+  uint64_t value = 1;
+  for (uint64_t* f : fields) *f = (value *= 3);  // distinct values
+  const auto named = passive_force_control::bridge::namedCounters(c);
+  ASSERT_EQ(named.size(), sizeof(fields) / sizeof(fields[0]));
+  std::set<std::string> names;
+  std::set<uint64_t> values;
+  for (const auto& n : named) {
+    names.insert(n.name);
+    values.insert(n.value);
+  }
+  EXPECT_EQ(names.size(), named.size());
+  EXPECT_EQ(values.size(), named.size());  // each field reported, none twice
+  EXPECT_EQ(c.faults(), c.state_malformed + c.state_invalid + c.rotor_speeds_malformed +
+                            c.rotor_speeds_invalid + c.state_gaps + c.rotor_speeds_gaps +
+                            c.commands_rejected + c.commands_clamped);
 }
