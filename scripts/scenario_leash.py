@@ -10,8 +10,12 @@ closes the flight recorders, and writes DIR/metrics.json, DIR/leash.csv and DIR/
   distance from its value when the drag starts (the string stays taut: the vehicle follows);
 - displacement_error_m: |vehicle displacement - hand displacement| (horizontal) from the drag
   start to the release (the hand's last keyframe), i.e. once at rest;
-- drift_after_release_m: how far the vehicle moves (1 s means of its true position, 3-D) in the
-  `observe_after_release` seconds after the release;
+- drift_after_release_m: how far the vehicle drifts (3-D) in the `observe_after_release` seconds
+  after the release: the least-squares linear trend of its true position over that window times
+  its length. A drifting admittance shows as a trend; the hover's wander about its mean (VI
+  errors, ~2 cm RMS in the imperfect world) averages out of it;
+- drift_endpoints_after_release_m: the same from 1 s means at the window's two ends (the earlier
+  definition; it is dominated by that wander in the imperfect world);
 plus the supporting numbers (reference drift, altitude change, peak tension, engagement).
 
 The drag timing and the hand path come from the hand actor's profile in the world config (the
@@ -126,8 +130,11 @@ def analyse(bag_path, mav, hand, observe, out_dir):
     t_end = hand.release + observe
     p_rel_mean = mean_over(p, hand.release, hand.release + 1.0)
     p_end_mean = mean_over(p, t_end - 1.0, t_end)
-    drift = float(np.linalg.norm(p_end_mean - p_rel_mean))
+    drift_endpoints = float(np.linalg.norm(p_end_mean - p_rel_mean))
     after = (t >= hand.release) & (t <= t_end)
+    basis = np.vstack([t[after] - hand.release, np.ones(np.count_nonzero(after))]).T
+    trend = np.linalg.lstsq(basis, p[after], rcond=None)[0][0]  # m/s per axis
+    drift = float(np.linalg.norm(trend) * observe)
     max_excursion = float(np.max(np.linalg.norm(p[after] - p_release, axis=1)))
     ref_rel = value_at(ref, hand.release)
     ref_end = value_at(ref, t_end)
@@ -138,6 +145,7 @@ def analyse(bag_path, mav, hand, observe, out_dir):
         "follow_rms_m": follow_rms,
         "displacement_error_m": displacement_error,
         "drift_after_release_m": drift,
+        "drift_endpoints_after_release_m": drift_endpoints,
         "max_excursion_after_release_m": max_excursion,
         "reference_drift_after_release_m": float(np.linalg.norm(ref_end - ref_rel)),
         "vehicle_displacement_x_m": float(veh_disp[0]),
