@@ -96,10 +96,10 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
           [this, c](Trigger::Request&, Trigger::Response& res) { return onCommand(c, res); }));
     }
     watchdog_ = nh.createTimer(ros::Duration(parameters.controlPeriod()), &Self::onWatchdog, this);
-    NODELET_INFO("AdmittanceController %s: %s, %s%s%s", mav_.c_str(), source.c_str(),
-                 parameters.summary().c_str(),
-                 chain_lockstep_ ? "; chain lockstep: one reference per estimator step" : "",
-                 wait_for_desired_ ? " (none before the first desired pose/trajectory)" : "");
+    NODELET_DEBUG("AdmittanceController %s: %s, %s%s%s", mav_.c_str(), source.c_str(),
+                  parameters.summary().c_str(),
+                  chain_lockstep_ ? "; chain lockstep: one reference per estimator step" : "",
+                  wait_for_desired_ ? " (none before the first desired pose/trajectory)" : "");
   }
 
   void onWrench(const geometry_msgs::WrenchStamped::ConstPtr& msg) {

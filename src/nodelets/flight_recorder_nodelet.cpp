@@ -61,10 +61,10 @@ class FlightRecorderNodelet : public nodelet::Nodelet {
     close_service_ = pnh.advertiseService("close", &FlightRecorderNodelet::onClose, this);
     std::string list;
     for (const auto& t : recorder_->topics()) list += " " + t;
-    NODELET_INFO("FlightRecorder %s: recording %zu topics into %s (queue %zu, compression %s):%s",
-                 getName().c_str(), recorder_->topics().size(),
-                 recorder_->config().bag_file.c_str(), recorder_->config().queue_capacity,
-                 recorder::toString(recorder_->config().compression), list.c_str());
+    NODELET_DEBUG("FlightRecorder %s: recording %zu topics into %s (queue %zu, compression %s):%s",
+                  getName().c_str(), recorder_->topics().size(),
+                  recorder_->config().bag_file.c_str(), recorder_->config().queue_capacity,
+                  recorder::toString(recorder_->config().compression), list.c_str());
   }
 
   static recorder::RecorderConfig readConfig(ros::NodeHandle& pnh) {

@@ -98,14 +98,14 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     rotor_sub_ =
         nh.subscribe("rotor_speeds", 100, &ForceEstimatorNodelet::onRotorSpeeds, this, hints);
     odometry_sub_ = nh.subscribe("odometry", 100, &ForceEstimatorNodelet::onOdometry, this, hints);
-    NODELET_INFO("ForceEstimator %s: %s (vehicle %s), force model %s", mav_.c_str(),
-                 describe.c_str(), vehicle_config.c_str(),
-                 estimator_->parameters().force_model == estimation::ForceModel::kRandomWalk
-                     ? "random walk (eq. 12)"
-                     : "exponential decay (eq. 13)");
+    NODELET_DEBUG("ForceEstimator %s: %s (vehicle %s), force model %s", mav_.c_str(),
+                  describe.c_str(), vehicle_config.c_str(),
+                  estimator_->parameters().force_model == estimation::ForceModel::kRandomWalk
+                      ? "random walk (eq. 12)"
+                      : "exponential decay (eq. 13)");
     if (calibration_->phase() != estimation::HoverOffsetCalibration::Phase::kOff) {
-      NODELET_INFO("ForceEstimator %s: hover offset calibration on (no admittance FSM removes it)",
-                   mav_.c_str());
+      NODELET_DEBUG("ForceEstimator %s: hover offset calibration on (no admittance FSM removes it)",
+                    mav_.c_str());
     }
   }
 
@@ -198,10 +198,13 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     const Eigen::Vector4d raw(w.force.x(), w.force.y(), w.force.z(), w.yaw_torque);
     if (calibration_->step(stamp.toSec(), raw, valid, s.velocity, s.angular_velocity)) {
       const Eigen::Vector4d& o = calibration_->offset();
-      NODELET_INFO("ForceEstimator %s: hover offset calibrated: F [%.3f %.3f %.3f] N, tau_z %.4f "
-                   "N m, subtracted from now on", mav_.c_str(), o[0], o[1], o[2], o[3]);
+      NODELET_INFO(
+          "ForceEstimator %s: hover offset calibrated: F [%.3f %.3f %.3f] N, tau_z %.4f "
+          "N m, subtracted from now on",
+          mav_.c_str(), o[0], o[1], o[2], o[3]);
     }
-    if (valid || settings_.publish_invalid_wrench) publishWrench(calibration_->corrected(raw), stamp);
+    if (valid || settings_.publish_invalid_wrench)
+      publishWrench(calibration_->corrected(raw), stamp);
     // The debug and visualisation outputs are built only for a listener (an inter-process
     // subscriber is counted too): on the vehicle nobody listens and they cost nothing.
     if (covariance_pub_.getNumSubscribers() > 0) publishCovariance(stamp);

@@ -61,10 +61,10 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
     command_sub_ = nh.subscribe("command/attitude_thrust", 10, &HardwareBridgeNodelet::onCommand,
                                 this, ros::TransportHints().tcpNoDelay());
     lcm_thread_.start([this] { lcmLoop(); });
-    NODELET_INFO("HardwareBridge %s: LCM %s, channels %s, %s <- %s, stale after %.3f s (%s time)",
-                 mav_.c_str(), link_config_.url.c_str(), bridge::stateChannel(mav_).c_str(),
-                 bridge::rotorSpeedsChannel(mav_).c_str(), bridge::commandChannel(mav_).c_str(),
-                 stale_timeout_, ros::Time::isSimTime() ? "sim" : "wall");
+    NODELET_DEBUG("HardwareBridge %s: LCM %s, channels %s, %s <- %s, stale after %.3f s (%s time)",
+                  mav_.c_str(), link_config_.url.c_str(), bridge::stateChannel(mav_).c_str(),
+                  bridge::rotorSpeedsChannel(mav_).c_str(), bridge::commandChannel(mav_).c_str(),
+                  stale_timeout_, ros::Time::isSimTime() ? "sim" : "wall");
   }
 
   void readParameters(ros::NodeHandle& pnh) {

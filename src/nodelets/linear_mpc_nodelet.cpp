@@ -87,12 +87,12 @@ class LinearMpcNodelet : public nodelet::Nodelet {
       pairing_timer_ =
           nh.createWallTimer(ros::WallDuration(period), &LinearMpcNodelet::onPairingTimer, this);
     }
-    NODELET_INFO("linear MPC %s (%s): %d x %.2f s, %s (warm start %s), disturbance %s",
-                 mav_.c_str(), config.source.c_str(), params.horizon_steps, params.prediction_dt,
-                 supervisor_->mpc().solverName(), params.warm_start ? "on" : "off",
-                 mpc::toString(params.disturbance_source));
+    NODELET_DEBUG("linear MPC %s (%s): %d x %.2f s, %s (warm start %s), disturbance %s",
+                  mav_.c_str(), config.source.c_str(), params.horizon_steps, params.prediction_dt,
+                  supervisor_->mpc().solverName(), params.warm_start ? "on" : "off",
+                  mpc::toString(params.disturbance_source));
     if (pairing_->parameters().waits()) {
-      NODELET_INFO("linear MPC %s: %s", mav_.c_str(), pairing_->parameters().describe().c_str());
+      NODELET_DEBUG("linear MPC %s: %s", mav_.c_str(), pairing_->parameters().describe().c_str());
     }
   }
 

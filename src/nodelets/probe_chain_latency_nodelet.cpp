@@ -126,9 +126,9 @@ class ChainProbeNodelet : public nodelet::Nodelet {
         nh.subscribe("command/attitude_thrust", 100, &ChainProbeNodelet::onCommand, this, hints);
     spinner_ = std::make_unique<ros::AsyncSpinner>(1, &queue_);
     spinner_->start();
-    NODELET_INFO("ChainProbe: %s -> %s, warm-up %.1f s, window %.1f s, %s latency, -> %s",
-                 odometry_sub_.getTopic().c_str(), command_sub_.getTopic().c_str(), warmup_s_,
-                 duration_s_, use_receipt_ ? "receipt-time" : "steady-clock", output_.c_str());
+    NODELET_DEBUG("ChainProbe: %s -> %s, warm-up %.1f s, window %.1f s, %s latency, -> %s",
+                  odometry_sub_.getTopic().c_str(), command_sub_.getTopic().c_str(), warmup_s_,
+                  duration_s_, use_receipt_ ? "receipt-time" : "steady-clock", output_.c_str());
   }
 
   void onOdometry(const ros::MessageEvent<const nav_msgs::Odometry>& event) {

@@ -208,12 +208,25 @@ TEST(LcmChannels, NamesAndCommandChannelParsing) {
 // faults() sums exactly the fault counters.
 TEST(VehicleLinkCounters, EveryCounterIsNamedOnceAndFaultsSumTheFaults) {
   passive_force_control::bridge::VehicleLinkCounters c;
-  uint64_t* fields[] = {&c.states, &c.states_resent, &c.state_resyncs, &c.state_malformed,
-                        &c.state_invalid, &c.state_gaps, &c.state_missed, &c.state_out_of_order,
-                        &c.rotor_speeds, &c.rotor_speeds_malformed, &c.rotor_speeds_invalid,
-                        &c.rotor_speeds_gaps, &c.rotor_speeds_missed,
-                        &c.rotor_speeds_out_of_order, &c.world_status_malformed, &c.commands_sent,
-                        &c.commands_clamped, &c.commands_rejected, &c.commands_without_state};
+  uint64_t* fields[] = {&c.states,
+                        &c.states_resent,
+                        &c.state_resyncs,
+                        &c.state_malformed,
+                        &c.state_invalid,
+                        &c.state_gaps,
+                        &c.state_missed,
+                        &c.state_out_of_order,
+                        &c.rotor_speeds,
+                        &c.rotor_speeds_malformed,
+                        &c.rotor_speeds_invalid,
+                        &c.rotor_speeds_gaps,
+                        &c.rotor_speeds_missed,
+                        &c.rotor_speeds_out_of_order,
+                        &c.world_status_malformed,
+                        &c.commands_sent,
+                        &c.commands_clamped,
+                        &c.commands_rejected,
+                        &c.commands_without_state};
   uint64_t value = 1;
   for (uint64_t* f : fields) *f = (value *= 3);  // distinct values
   const auto named = passive_force_control::bridge::namedCounters(c);
