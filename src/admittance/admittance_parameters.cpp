@@ -7,18 +7,6 @@ namespace passive_force_control::admittance {
 
 namespace {
 
-void require(bool ok, const std::string& key, const std::string& why) {
-  if (!ok) throw ParameterError(key, why);
-}
-
-void requirePositive(double v, const std::string& key) {
-  require(std::isfinite(v) && v > 0.0, key, "must be finite and > 0, got " + std::to_string(v));
-}
-
-void requireNonNegative(double v, const std::string& key) {
-  require(std::isfinite(v) && v >= 0.0, key, "must be finite and >= 0, got " + std::to_string(v));
-}
-
 const std::string kRoot = "admittance";
 
 }  // namespace

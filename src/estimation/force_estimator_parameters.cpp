@@ -6,10 +6,6 @@ namespace passive_force_control::estimation {
 
 namespace {
 
-void require(bool ok, const std::string& key, const std::string& why) {
-  if (!ok) throw ParameterError(key, why);
-}
-
 void validateBlock(const StateBlockValues& b, const std::string& prefix, bool strictly_positive) {
   const auto check = [&](double v, const char* name) {
     const std::string key = prefix + "." + name;

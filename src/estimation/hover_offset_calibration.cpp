@@ -5,20 +5,12 @@
 
 namespace passive_force_control::estimation {
 
-namespace {
-void requirePositive(double v, const std::string& key) {
-  if (!(std::isfinite(v) && v > 0.0)) throw ParameterError(key, "must be finite and > 0");
-}
-}  // namespace
-
 void HoverOffsetCalibrationParameters::validate(const std::string& key_prefix) const {
   requirePositive(hover_speed, key_prefix + "hover_speed");
   requirePositive(hover_rate, key_prefix + "hover_rate");
   requirePositive(max_offset_force, key_prefix + "max_offset_force");
   requirePositive(max_offset_torque, key_prefix + "max_offset_torque");
-  if (!(std::isfinite(hover_time) && hover_time >= 0.0)) {
-    throw ParameterError(key_prefix + "hover_time", "must be finite and >= 0");
-  }
+  requireNonNegative(hover_time, key_prefix + "hover_time");
   requirePositive(duration, key_prefix + "duration");
 }
 

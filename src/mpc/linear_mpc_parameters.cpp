@@ -6,10 +6,6 @@
 namespace passive_force_control::mpc {
 namespace {
 
-void require(bool ok, const std::string& key, const std::string& reason) {
-  if (!ok) throw ParameterError(key, reason);
-}
-
 bool finitePositive(double v) {
   return std::isfinite(v) && v > 0.0;
 }

@@ -21,10 +21,6 @@ constexpr std::array<std::pair<FaultKind, const char*>, 6> kNames{{
 constexpr double kMaxGust = 50.0;  // N: several times the Firefly's weight
 constexpr double kMaxJump = 10.0;  // m
 
-void require(bool ok, const std::string& key, const std::string& why) {
-  if (!ok) throw ParameterError(key, why);
-}
-
 }  // namespace
 
 const char* toString(FaultKind kind) {

@@ -31,10 +31,6 @@ std::size_t listSize(const ParameterReader& reader, const std::string& key) {
   return n.size();
 }
 
-void require(bool ok, const std::string& key, const std::string& why) {
-  if (!ok) throw ParameterError(key, why);
-}
-
 }  // namespace
 
 EstimatorConfig EstimatorConfig::defaults(EstimatorType type) {

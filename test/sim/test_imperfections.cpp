@@ -304,8 +304,8 @@ TEST(Imperfections, ForceSensorReadsTheWirePullInBodyAxes) {
 
 TEST(Imperfections, EveryImperfectSceneLoadsAndFlies) {
   // The scenario scenes are the imperfect world by default.
-  for (const char* name : {"force_accuracy", "mpc_hover", "landing_pad", "leash_drag",
-                           "transport", "wall_runup"}) {
+  for (const char* name :
+       {"force_accuracy", "mpc_hover", "landing_pad", "leash_drag", "transport", "wall_runup"}) {
     SCOPED_TRACE(name);
     const WorldConfig config = sceneConfig(std::string(name) + ".yaml");
     EXPECT_TRUE(config.imu.enabled);
