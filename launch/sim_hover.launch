@@ -1,8 +1,11 @@
 <!-- Linear MPC closed loop in the MuJoCo world: take off, hover at 1.6 m, a 1 m step in x, a
-     2 N side pull; ends by itself and writes out_dir/metrics.json, sim_hover.csv, sim_hover.png.
+     2 N side pull; ends by itself and writes out_dir/metrics.json, sim_hover.csv, sim_hover.png
+     (and the flight logs world.bag, MAV.bag it measured them from).
        roslaunch passive_force_control sim_hover.launch out_dir:=/tmp/hover seed:=3 estimator:=vi
      The world (own manager, lockstep, /clock) and one vehicle manager (HardwareBridge,
-     ForceEstimator, LinearMpc; no admittance) talk over LCM. -->
+     ForceEstimator, LinearMpc; no admittance) talk over LCM. The driver loads the world once the
+     stack is up and sends the whole planned reference_trajectory before the first step (the
+     MPC answers no step before it), so results do not depend on wall-clock timing. -->
 <launch>
   <arg name="out_dir" default="$(env PWD)/out/sim_hover"/>
   <arg name="seed" default="1"/>
@@ -17,7 +20,8 @@
   <arg name="step_size" default="1.0"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
   <arg name="required" default="true" doc="the driver ending ends the launch (false under rostest)"/>
-  <arg name="real_time_factor" default="10" doc="world pacing (lockstep keeps results independent of it); 0 = as fast as possible"/>
+  <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 0.0)"
+       doc="lockstep pacing: results do not depend on it; 0 = as fast as the lockstep allows"/>
 
   <!-- Model mismatch and scene overrides (world.launch; empty keeps the scene's): sweeps vary these. -->
   <arg name="mismatch" default=""/>
@@ -31,7 +35,9 @@
   <arg name="fault_duration" default=""/>
   <arg name="fault_magnitude" default=""/>
   <arg name="fault_target" default=""/>
+  <!-- The driver loads the world nodelet once the vehicle stack is up and connected to it. -->
   <include file="$(find passive_force_control)/launch/world.launch">
+    <arg name="load" value="false"/>
     <arg name="mismatch" value="$(arg mismatch)"/>
     <arg name="mismatch_mass" value="$(arg mismatch_mass)"/>
     <arg name="mismatch_inertia" value="$(arg mismatch_inertia)"/>
@@ -48,6 +54,9 @@
     <arg name="lcm_url" value="$(arg lcm_url)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="record_bag" value="$(arg out_dir)/world.bag"/>
+    <arg name="record_topics" value="/ground_truth/$(arg mav_name)/odometry:nav_msgs/Odometry
+      /ground_truth/$(arg mav_name)/external_wrench:geometry_msgs/WrenchStamped"/>
   </include>
 
   <include file="$(find passive_force_control)/launch/vehicle.launch">
@@ -58,6 +67,8 @@
     <arg name="with_estimator" value="$(arg with_estimator)"/>
     <arg name="mpc_disturbance_source" value="$(arg disturbance)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
+    <arg name="record_bag" value="$(arg out_dir)/$(arg mav_name).bag"/>
+    <arg name="wait_for_first_reference" value="true"/>
   </include>
 
   <node pkg="passive_force_control" type="scenario_hover.py" name="hover_driver"
@@ -67,5 +78,6 @@
     <param name="world_config" value="$(arg world_config)"/>
     <param name="hover_height" value="$(arg hover_height)"/>
     <param name="step_size" value="$(arg step_size)"/>
+    <param name="with_estimator" value="$(arg with_estimator)"/>
   </node>
 </launch>

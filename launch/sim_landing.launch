@@ -1,17 +1,19 @@
 <!-- Landing detection and auto-disengagement (paper V-D), closed loop in the MuJoCo world: one
      Firefly with the full stack (HardwareBridge, ForceEstimator, AdmittanceController as a
-     transport slave: compliant x/y, k_z = 10 N/m; LinearMpc), VI stand-in. Once the FSM has
-     engaged by itself, the driver sends a descent to below the floor; on the ground the
+     transport slave: compliant x/y, k_z = 10 N/m; LinearMpc), VI stand-in. From the planned experiment_start (the FSM
+     has engaged by itself by then; the judge checks it) it descends to below the floor; on the ground the
      estimated F_z exceeds F_bar and after T_landing the FSM disengages (IDLE) and restores the
      offset. Ends by itself; writes OUT_DIR/metrics.json (disengage_delay_s,
-     reference_drift_m, ...), OUT_DIR/landing.csv, OUT_DIR/landing.png and the bag.
+     reference_drift_m, ...), OUT_DIR/landing.csv, OUT_DIR/landing.png and the flight logs world.bag, MAV.bag
+     it measured them from.
        roslaunch passive_force_control sim_landing.launch out_dir:=/tmp/landing seed:=3 -->
 <launch>
   <arg name="out_dir" default="$(find passive_force_control)/out/landing"/>
   <arg name="seed" default="1"/>
   <arg name="estimator" default="mocap" doc="state estimate stand-in: mocap or vi (vi: the estimate reaches F_bar ~0.1 s later, docs/scenarios.md)"/>
   <arg name="rviz" default="false"/>
-  <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 4.0)" doc="lockstep pacing (results do not depend on it); above ~5 the bag recorder drops messages"/>
+  <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 0.0)"
+       doc="lockstep pacing: results do not depend on it; 0 = as fast as the whole-chain lockstep allows"/>
   <arg name="world_config" default="$(find passive_force_control)/config/scenes/landing_pad.yaml"/>
   <arg name="scenario_config" default="$(find passive_force_control)/config/scenarios/landing.yaml"/>
   <arg name="descent_speed" default="0.5" doc="m/s"/>
@@ -25,7 +27,7 @@
   <arg name="mismatch_mass" default=""/>
   <arg name="mismatch_inertia" default=""/>
   <arg name="mismatch_thrust_constant" default=""/>
-  <!-- The driver loads the world nodelet once the recorder and the vehicle stack are up. -->
+  <!-- The driver loads the world nodelet once the vehicle stack is up and connected to it. -->
   <include file="$(find passive_force_control)/launch/world.launch">
     <arg name="mismatch" value="$(arg mismatch)"/>
     <arg name="mismatch_mass" value="$(arg mismatch_mass)"/>
@@ -38,6 +40,9 @@
     <arg name="lcm_url" value="$(arg lcm_url)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="record_bag" value="$(arg out_dir)/world.bag"/>
+    <arg name="record_topics" value="/ground_truth/$(arg mav_name)/odometry:nav_msgs/Odometry
+      /ground_truth/$(arg mav_name)/external_wrench:geometry_msgs/WrenchStamped"/>
   </include>
 
   <include file="$(find passive_force_control)/launch/vehicle.launch">
@@ -47,14 +52,8 @@
     <arg name="role" value="master"/>
     <arg name="estimator" value="$(arg estimator)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
-  </include>
-
-  <include file="$(find passive_force_control)/launch/include/recorder.launch.xml">
-    <arg name="name" value="landing"/>
-    <arg name="out_dir" value="$(arg out_dir)"/>
-    <arg name="topics" value="
-      /ground_truth/$(arg mav_name)/odometry /ground_truth/$(arg mav_name)/external_wrench
-      /$(arg mav_name)/external_wrench /$(arg mav_name)/reference /$(arg mav_name)/status"/>
+    <arg name="record_bag" value="$(arg out_dir)/$(arg mav_name).bag"/>
+    <arg name="wait_for_first_reference" value="true"/>
   </include>
 
   <node pkg="passive_force_control" type="scenario_landing.py" name="landing_driver"

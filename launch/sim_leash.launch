@@ -55,6 +55,7 @@
     <arg name="estimator" value="$(arg estimator)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
     <arg name="record_bag" value="$(arg out_dir)/$(arg mav_name).bag"/>
+    <arg name="wait_for_first_reference" value="true"/>
   </include>
 
 

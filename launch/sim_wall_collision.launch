@@ -1,17 +1,19 @@
 <!-- Wall collision (paper VI-C, Fig. 6-7), closed loop in the MuJoCo world: one Firefly with the
      full stack (HardwareBridge, ForceEstimator, AdmittanceController with every axis disabled
-     but collision safety on, LinearMpc), mocap stand-in. Once the FSM has engaged, the driver
-     flies the vehicle at approach_speed toward the wall at y = -1.94 m; the impact drives the
+     but collision safety on, LinearMpc), mocap stand-in. From the planned experiment_start (the FSM has
+     engaged by then; the judge checks it) the vehicle flies at approach_speed toward the wall at y = -1.94 m; the impact drives the
      estimated |F| past the FSM's collision threshold and the FSM switches to its pre-stored
      safe position. Ends by itself; writes OUT_DIR/metrics.json (detection_latency_s,
-     peak_force_N, safe_retreat_m, ...), OUT_DIR/wall_collision.csv, .png and the bag.
+     peak_force_N, safe_retreat_m, ...), OUT_DIR/wall_collision.csv, .png and the flight logs world.bag, MAV.bag
+     it measured them from.
        roslaunch passive_force_control sim_wall_collision.launch out_dir:=/tmp/wall seed:=3 -->
 <launch>
   <arg name="out_dir" default="$(find passive_force_control)/out/wall_collision"/>
   <arg name="seed" default="1"/>
   <arg name="estimator" default="mocap" doc="state estimate stand-in: mocap (paper) or vi"/>
   <arg name="rviz" default="false"/>
-  <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 4.0)" doc="lockstep pacing (results do not depend on it); above ~5 the bag recorder drops messages"/>
+  <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 0.0)"
+       doc="lockstep pacing: results do not depend on it; 0 = as fast as the whole-chain lockstep allows"/>
   <arg name="world_config" default="$(find passive_force_control)/config/scenes/wall_runup.yaml"/>
   <arg name="scenario_config" default="$(find passive_force_control)/config/scenarios/wall_collision.yaml"/>
   <arg name="approach_speed" default="1.2" doc="m/s toward the wall"/>
@@ -24,7 +26,7 @@
   <arg name="mismatch_mass" default=""/>
   <arg name="mismatch_inertia" default=""/>
   <arg name="mismatch_thrust_constant" default=""/>
-  <!-- The driver loads the world nodelet once the recorder and the vehicle stack are up. -->
+  <!-- The driver loads the world nodelet once the vehicle stack is up and connected to it. -->
   <include file="$(find passive_force_control)/launch/world.launch">
     <arg name="mismatch" value="$(arg mismatch)"/>
     <arg name="mismatch_mass" value="$(arg mismatch_mass)"/>
@@ -37,6 +39,9 @@
     <arg name="lcm_url" value="$(arg lcm_url)"/>
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
+    <arg name="record_bag" value="$(arg out_dir)/world.bag"/>
+    <arg name="record_topics" value="/ground_truth/$(arg mav_name)/odometry:nav_msgs/Odometry
+      /ground_truth/$(arg mav_name)/external_wrench:geometry_msgs/WrenchStamped"/>
   </include>
 
   <include file="$(find passive_force_control)/launch/vehicle.launch">
@@ -46,14 +51,8 @@
     <arg name="role" value="master"/>
     <arg name="estimator" value="$(arg estimator)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
-  </include>
-
-  <include file="$(find passive_force_control)/launch/include/recorder.launch.xml">
-    <arg name="name" value="wall_collision"/>
-    <arg name="out_dir" value="$(arg out_dir)"/>
-    <arg name="topics" value="
-      /ground_truth/$(arg mav_name)/odometry /ground_truth/$(arg mav_name)/external_wrench
-      /$(arg mav_name)/external_wrench /$(arg mav_name)/reference /$(arg mav_name)/status"/>
+    <arg name="record_bag" value="$(arg out_dir)/$(arg mav_name).bag"/>
+    <arg name="wait_for_first_reference" value="true"/>
   </include>
 
   <node pkg="passive_force_control" type="scenario_wall_collision.py" name="wall_collision_driver"

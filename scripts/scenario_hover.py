@@ -1,30 +1,35 @@
 #!/usr/bin/python3
 """Scenario driver of launch/sim_hover.launch (linear MPC closed loop in the MuJoCo world).
 
-Sends the references (take off along a reference_trajectory, hover at ~hover_height, a step of
-~step_size in x), watches ground truth while the world's force actor pulls the vehicle
-sideways (window read from the scene YAML), ends by itself and writes into ~out_dir:
-metrics.json (flat name -> number), sim_hover.csv (time series) and sim_hover.png (plot).
-All times are sim time (the world publishes /clock).
+Plans the whole flight from t = 0 as one MPC reference_trajectory (on the floor until
+~takeoff_start, a minimum-jerk climb to ~hover_height, the hover, a step of ~step_size in x at
+~step_time) and sends it while the world waits at step 0 (the MPC's wait_for_first_reference),
+so no input depends on wall-clock timing; the world's force actor pulls the vehicle sideways
+(window read from the scene YAML). At the end it closes the flight recorders (world.bag,
+MAV.bag) and judges from them only, writing into ~out_dir: metrics.json (flat name -> number),
+sim_hover.csv (time series) and sim_hover.png (plot). All times are sim time from the world's
+t = 0.
 """
-import collections
 import math
 import os
 import sys
-import time
 
 import numpy as np
 import rospy
-from geometry_msgs.msg import PoseStamped, Transform, Twist, WrenchStamped
-from nav_msgs.msg import Odometry
+from geometry_msgs.msg import Transform, Twist
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
-from passive_force_control.msg import AttitudeThrust
+from pfc_scenario import bag as pbag
+from pfc_scenario import node
 from pfc_scenario import outputs
 from pfc_scenario import plots
 from pfc_scenario import scene
+from pfc_scenario import stack
 
 TAG = "hover"
+# What the vehicle manager subscribes once the MPC-only stack is up (MPC, hardware bridge).
+STACK_INPUTS = ("reference_trajectory", "odometry", "command/attitude_thrust")
+STEP_RISE = 1e-3  # s between the two points of the step (strictly increasing times)
 
 
 def pull_window(world_config, mav):
@@ -38,246 +43,172 @@ def pull_window(world_config, mav):
     return float(plateau[0]), float(plateau[-1]), peak, pull.period
 
 
-class Driver:
-    def __init__(self):
-        self.mav = rospy.get_param("~mav_name", "firefly1")
-        self.out_dir = rospy.get_param("~out_dir")
-        self.hover_height = rospy.get_param("~hover_height", 1.6)
-        self.step_size = rospy.get_param("~step_size", 1.0)
-        self.takeoff_start = rospy.get_param("~takeoff_start", 1.0)
-        self.takeoff_speed = rospy.get_param("~takeoff_speed", 0.8)
-        self.hover_window = rospy.get_param("~hover_window", [6.0, 10.0])
-        self.step_time = rospy.get_param("~step_time", 10.0)
-        self.step_window = rospy.get_param("~step_window", 8.0)
-        self.pull_settle = rospy.get_param("~pull_settle", 5.0)
-        self.end_margin = rospy.get_param("~end_margin", 1.5)
-        window = pull_window(rospy.get_param("~world_config"), self.mav)
-        if window is None:
-            rospy.logfatal("sim_hover: the scene has no force actor on %s", self.mav)
-            raise SystemExit(1)
-        self.pull_start, self.pull_end, self.pull_force, self.period = window
-        if not (self.step_time + self.step_window <= self.pull_start):
-            rospy.logfatal("sim_hover: the step window must end before the pull starts")
-            raise SystemExit(1)
-        self.end_time = self.pull_end + self.end_margin
-        self.origin = 0.0  # sim time of the scenario's t = 0 (a start of the pull's cycle)
-        self.recording = True
-        self.rows = []
-        self.est_rows = []
-        self.truth = None
-        self.estimate = None
-        self.command = None
-        self.wrench = None
-        # True forces by stamp: a truth sample gets the force of its own step even when one
-        # callback runs behind the other (a loaded machine at a high real-time factor).
-        self.wrenches = collections.OrderedDict()
-        self.reference = None
-        self.references = []  # (sim time sent, kind, value): looked up by sample time later
-        ns = "/" + self.mav
-        self.ref_pub = rospy.Publisher(ns + "/reference", PoseStamped, queue_size=5, latch=True)
-        self.traj_pub = rospy.Publisher(ns + "/reference_trajectory", MultiDOFJointTrajectory,
-                                        queue_size=2, latch=True)
-        rospy.Subscriber("/ground_truth/%s/odometry" % self.mav, Odometry, self.on_truth,
-                         queue_size=100)
-        rospy.Subscriber("/ground_truth/%s/external_wrench" % self.mav, WrenchStamped,
-                         self.on_wrench, queue_size=100)
-        # The command is sampled for the plot only (latest value); the state estimate is kept
-        # with its own stamps: the controller's tracking is judged on what it can know.
-        rospy.Subscriber(ns + "/odometry", Odometry, self.on_estimate, queue_size=500)
-        rospy.Subscriber(ns + "/command/attitude_thrust", AttitudeThrust, self.on_command,
-                         queue_size=1)
+class Plan:
+    """The planned reference from t = 0: on the floor at the start, a minimum-jerk climb from
+    takeoff_start, the hover, the step at step_time, held to the end."""
 
-    def on_estimate(self, msg):
-        self.estimate = msg
-        if self.reference is not None and self.recording:
-            p = msg.pose.pose.position
-            self.est_rows.append([msg.header.stamp.to_sec() - self.origin, 0.0, 0.0, 0.0,
-                                  p.x, p.y, p.z])
+    def __init__(self, start, hover_height, takeoff_start, takeoff_speed, step_time, step_size,
+                 end_time):
+        self.x0, self.y0, self.z0 = start
+        self.z1 = hover_height
+        self.takeoff_start = takeoff_start
+        # peak speed of a minimum-jerk move is 1.875 * distance / duration
+        self.takeoff_duration = max(abs(self.z1 - self.z0) / takeoff_speed * 1.875, 1.0)
+        self.step_time = step_time
+        self.step_size = step_size
+        self.end_time = end_time
 
-    def on_wrench(self, msg):
-        self.wrench = msg
-        self.wrenches[msg.header.stamp.to_nsec()] = msg.wrench.force
-        while len(self.wrenches) > 1000:
-            self.wrenches.popitem(last=False)
+    def at(self, t):
+        """Reference position (x, y, z) at time t."""
+        s = min(max((t - self.takeoff_start) / self.takeoff_duration, 0.0), 1.0)
+        z = self.z0 + (self.z1 - self.z0) * (10 * s**3 - 15 * s**4 + 6 * s**5)
+        x = self.x0 + (self.step_size if t >= self.step_time else 0.0)
+        return (x, self.y0, z)
 
-    def on_command(self, msg):
-        self.command = msg
-
-    def on_truth(self, msg):
-        self.truth = msg
-        if self.reference is None or not self.recording:
-            return
-        t = msg.header.stamp.to_sec() - self.origin
-        p = msg.pose.pose.position
-        e = self.estimate.pose.pose.position if self.estimate else p
-        c = self.command
-        w = self.wrenches.get(msg.header.stamp.to_nsec())
-        if w is None and self.wrench is not None:
-            w = self.wrench.wrench.force
-        # Callbacks may run late at a high real-time factor: the reference of a sample is
-        # looked up by its stamp when the results are written (see write()).
-        self.rows.append([t, 0.0, 0.0, 0.0, p.x, p.y, p.z, e.x, e.y, e.z,
-                          c.roll if c else 0.0, c.pitch if c else 0.0,
-                          c.thrust if c else 0.0, w.x if w else 0.0, w.y if w else 0.0,
-                          w.z if w else 0.0])
-
-    def reference_at(self, t):
-        kind, value = self.references[0][1:]
-        for sent, k, v in self.references:
-            if sent <= t:
-                kind, value = k, v
-        if kind == "pose":
-            return value
-        start, z0, z1, duration = value
-        start -= self.origin
-        s = min(max((t - start) / duration, 0.0), 1.0)
-        return (0.0, 0.0, z0 + (z1 - z0) * (10 * s**3 - 15 * s**4 + 6 * s**5))
-
-    def send_pose(self, x, y, z):
-        msg = PoseStamped()
-        msg.header.stamp = rospy.Time.now()
-        msg.header.frame_id = "world"
-        msg.pose.position.x, msg.pose.position.y, msg.pose.position.z = x, y, z
-        msg.pose.orientation.w = 1.0
-        self.ref_pub.publish(msg)
-        self.reference = ("pose", (x, y, z))
-        self.references.append((self.now(), *self.reference))
-
-    def send_takeoff(self, z0):
-        """Minimum-jerk climb from z0 to the hover height as a time-stamped trajectory."""
-        z1 = self.hover_height
-        duration = max(abs(z1 - z0) / self.takeoff_speed * 1.875, 1.0)  # peak speed limit
-        start = rospy.Time.now().to_sec()
+    def message(self, dt=0.05):
+        """The plan as a MultiDOFJointTrajectory stamped 0 (the MPC interpolates linearly)."""
         msg = MultiDOFJointTrajectory()
-        msg.header.stamp = rospy.Time.from_sec(start)
+        msg.header.stamp = rospy.Time(0)
         msg.header.frame_id = "world"
-        n = int(duration / 0.05)
-        for i in range(n + 1):
-            s = i / n
-            pos = 10 * s**3 - 15 * s**4 + 6 * s**5
-            vel = (30 * s**2 - 60 * s**3 + 30 * s**4) / duration
-            acc = (60 * s - 180 * s**2 + 120 * s**3) / duration**2
-            point = MultiDOFJointTrajectoryPoint()
+        msg.joint_names = ["base_link"]
+        d = self.z1 - self.z0
+        T = self.takeoff_duration
+
+        def point(t, x, z, vz=0.0, az=0.0):
+            p = MultiDOFJointTrajectoryPoint()
             tr = Transform()
-            tr.translation.z = z0 + (z1 - z0) * pos
+            tr.translation.x, tr.translation.y, tr.translation.z = x, self.y0, z
             tr.rotation.w = 1.0
             tw, ac = Twist(), Twist()
-            tw.linear.z = (z1 - z0) * vel
-            ac.linear.z = (z1 - z0) * acc
-            point.transforms, point.velocities, point.accelerations = [tr], [tw], [ac]
-            point.time_from_start = rospy.Duration.from_sec(s * duration)
-            msg.points.append(point)
-        self.traj_pub.publish(msg)
-        self.reference = ("trajectory", (start, z0, z1, duration))
-        self.references.append((self.now(), *self.reference))
+            tw.linear.z, ac.linear.z = vz, az
+            p.transforms, p.velocities, p.accelerations = [tr], [tw], [ac]
+            p.time_from_start = rospy.Duration.from_sec(t)
+            msg.points.append(p)
 
-    def now(self):
-        return rospy.Time.now().to_sec() - self.origin
+        point(0.0, self.x0, self.z0)
+        n = max(int(math.ceil(T / dt)), 1)
+        for i in range(n + 1):
+            s = i / n
+            point(self.takeoff_start + s * T, self.x0,
+                  self.z0 + d * (10 * s**3 - 15 * s**4 + 6 * s**5),
+                  d * (30 * s**2 - 60 * s**3 + 30 * s**4) / T,
+                  d * (60 * s - 180 * s**2 + 120 * s**3) / T**2)
+        point(self.step_time, self.x0, self.z1)
+        point(self.step_time + STEP_RISE, self.x0 + self.step_size, self.z1)
+        point(self.end_time, self.x0 + self.step_size, self.z1)
+        return msg
+
+
+class Driver:
+    def __init__(self):
+        self.out_dir, self.mav = node.start_driver(TAG)
+        self.hover_height = float(node.checked_param("hover_height", 1.6, node.is_positive,
+                                                     "must be > 0"))
+        self.step_size = float(node.checked_param("step_size", 1.0, node.is_positive,
+                                                  "must be > 0"))
+        (self.takeoff_start, self.takeoff_speed, self.step_time, self.step_window,
+         self.pull_settle, self.end_margin) = node.positive_params(
+            takeoff_start=1.0, takeoff_speed=0.8, step_time=12.0, step_window=8.0,
+            pull_settle=5.0, end_margin=1.5)
+        self.hover_window = node.checked_param(
+            "hover_window", [6.0, 10.0],
+            lambda v: node.is_finite_vector(v, 2) and 0.0 <= v[0] < v[1],
+            "[start, end] with 0 <= start < end")
+        window = pull_window(rospy.get_param("~world_config"), self.mav)
+        if window is None:
+            raise RuntimeError("sim_hover: the scene has no force actor on %s" % self.mav)
+        self.pull_start, self.pull_end, self.pull_force, _period = window
+        if not (self.step_time + self.step_window <= self.pull_start):
+            raise RuntimeError("sim_hover: the step window must end before the pull starts")
+        if not (self.takeoff_start < self.hover_window[0] <= self.step_time):
+            raise RuntimeError("sim_hover: need takeoff_start < hover_window[0] <= step_time")
+        self.end_time = self.pull_end + self.end_margin
+        self.inputs = STACK_INPUTS + (("rotor_speeds",) if rospy.get_param(
+            "~with_estimator", True) else ())
+        self.traj_pub = rospy.Publisher("/%s/reference_trajectory" % self.mav,
+                                        MultiDOFJointTrajectory, queue_size=1, latch=True)
+
+    def plan(self, starts):
+        plan = Plan(starts[self.mav], self.hover_height, self.takeoff_start, self.takeoff_speed,
+                    self.step_time, self.step_size, self.end_time + 1.0)
+        if not plan.takeoff_start + plan.takeoff_duration <= self.hover_window[0]:
+            raise RuntimeError("sim_hover: the climb (%.2f s) does not end before the hover "
+                               "window" % plan.takeoff_duration)
+        rospy.loginfo("%s: take off at %.1f s to %.2f m, %.2f m step in x at %.1f s, %.1f N pull "
+                      "%.1f-%.1f s; %.1f s of sim time", TAG, self.takeoff_start,
+                      self.hover_height, self.step_size, self.step_time, self.pull_force,
+                      self.pull_start, self.pull_end, self.end_time)
+        return {self.traj_pub: plan.message()}, self.end_time, plan
 
     def run(self):
         outputs.clear_stale_metrics(self.out_dir)
-        rospy.loginfo("sim_hover: waiting for the world (/clock) and %s", self.mav)
-        while not rospy.is_shutdown() and (self.truth is None or self.command is None):
-            time.sleep(0.001)
-        if rospy.is_shutdown():
+        ran = stack.fly_planned(TAG, [self.mav], self.inputs, {self.mav: [self.traj_pub]},
+                                self.plan)
+        if ran is None:
             return
-        # The scene's pull repeats with its period: the scenario starts at the next cycle, so
-        # it does not matter how long this node took to come up.
-        t0 = rospy.Time.now().to_sec()
-        if self.period > 0.0:
-            self.origin = math.ceil((t0 + 0.2) / self.period) * self.period
-        elif t0 > self.takeoff_start - 0.5:
-            rospy.logfatal("sim_hover: the scene's pull does not repeat (period 0) and the world "
-                           "is already at %.1f s", t0)
-            raise SystemExit(1)
-        rospy.loginfo("sim_hover: scenario starts at sim time %.2f s", self.origin)
-        z0 = self.truth.pose.pose.position.z
-        self.send_pose(0.0, 0.0, z0)
-        while not rospy.is_shutdown() and self.now() < 0.0:
-            time.sleep(0.0005)
-        wall_start, sim_start = time.time(), rospy.Time.now().to_sec()
-        phase = "ground"
-        self.step_sent = None
-        while not rospy.is_shutdown():
-            t = self.now()
-            if phase == "ground" and t >= self.takeoff_start:
-                rospy.loginfo("sim_hover: take off to %.2f m", self.hover_height)
-                self.send_takeoff(z0)
-                phase = "takeoff"
-            elif phase == "takeoff" and t >= self.hover_window[0] - 1.0:
-                self.send_pose(0.0, 0.0, self.hover_height)
-                phase = "hover"
-            elif phase == "hover" and t >= self.step_time:
-                self.send_pose(self.step_size, 0.0, self.hover_height)
-                self.step_sent = self.now()
-                rospy.loginfo("sim_hover: %.2f m step in x at %.3f s", self.step_size,
-                              self.step_sent)
-                phase = "step"
-            elif phase == "step" and t >= self.pull_start:
-                rospy.loginfo("sim_hover: %.1f N pull from the scene's force actor", self.pull_force)
-                phase = "pull"
-            elif t >= self.end_time:
-                break
-            time.sleep(0.0005)
-        sim_elapsed = rospy.Time.now().to_sec() - sim_start
-        wall_elapsed = time.time() - wall_start
-        # The callbacks may run behind the clock on a loaded machine: record until the truth of
-        # the end has arrived (the world does not wait for this node).
-        deadline = time.monotonic() + 60.0
-        while (not rospy.is_shutdown() and time.monotonic() < deadline
-               and self.truth.header.stamp.to_sec() - self.origin < self.end_time):
-            time.sleep(0.01)
-        self.recording = False
-        self.write(sim_elapsed / max(wall_elapsed, 1e-9))
+        plan, rtf = ran
+        bags = pbag.close_flight_logs(pbag.flight_logs(self.out_dir, [self.mav]))
+        self.write(self.analyse(bags, plan), rtf)
 
-    def tracking(self, rows):
-        """Hover RMS, step settling and overshoot, steady pull error of one position series
-        (rows: [t, ref_x, ref_y, ref_z, x, y, z, ...])."""
-        step_time = self.step_sent if self.step_sent is not None else self.step_time
+    def analyse(self, bags, plan):
+        truth_topic = "/ground_truth/%s/odometry" % self.mav
+        wrench_topic = "/ground_truth/%s/external_wrench" % self.mav
+        est_topic = "/%s/odometry" % self.mav
+        cmd_topic = "/%s/command/attitude_thrust" % self.mav
+        data = pbag.read_topics(bags, {
+            truth_topic: pbag.position_xyz, est_topic: pbag.position_xyz,
+            wrench_topic: pbag.wrench_force,
+            cmd_topic: lambda m: [m.roll, m.pitch, m.thrust]}, until=self.end_time)
+        t, p = data[truth_topic]
+        t_e, p_e = data[est_topic]
+        pbag.require_recording(bags, [t, t_e, data[wrench_topic][0], data[cmd_topic][0]],
+                               self.takeoff_start)
+        ref = np.array([plan.at(x) for x in t])
+        ref_e = np.array([plan.at(x) for x in t_e])
+        # The true force of each truth sample's own step, the command of the same odometry step.
+        w = pbag.step_lookup(*data[wrench_topic], t)
+        c = pbag.step_lookup(*data[cmd_topic], t)
+        est_on_t = pbag.resample(t_e, p_e, t)
+        self.series = dict(t=t, ref=ref, p=p, est=est_on_t, cmd=c, w=w)
+        return dict(truth=(t, ref, p), est=(t_e, ref_e, p_e), w=w, c=c)
 
-        def error(r):
-            return math.sqrt((r[4] - r[1])**2 + (r[5] - r[2])**2 + (r[6] - r[3])**2)
-        hover = [error(r) for r in rows if self.hover_window[0] <= r[0] < self.hover_window[1]]
-        hover_rms = math.sqrt(sum(e * e for e in hover) / len(hover)) if hover else float("nan")
-        step_rows = [r for r in rows if step_time <= r[0] < self.step_time + self.step_window]
-        settle = 0.0
-        for r in step_rows:
-            if error(r) > 0.05:
-                settle = r[0] - step_time
-        overshoot = max((r[4] - self.step_size) / self.step_size for r in step_rows) \
-            if step_rows else float("nan")
-        steady = [r for r in rows if self.pull_start + self.pull_settle <= r[0] < self.pull_end]
-        if steady:
-            mean = [sum(r[4 + i] - r[1 + i] for r in steady) / len(steady) for i in range(3)]
-            pull_error = math.sqrt(sum(m * m for m in mean))
-        else:
-            pull_error = float("nan")
+    def tracking(self, t, ref, p):
+        """Hover RMS, step settling and overshoot, steady pull error of one position series."""
+        err = np.linalg.norm(p - ref, axis=1)
+        lo, hi = self.hover_window
+        hover = (t >= lo) & (t < hi)
+        hover_rms = float(np.sqrt(np.mean(err[hover] ** 2))) if np.any(hover) else float("nan")
+        step = (t >= self.step_time) & (t < self.step_time + self.step_window)
+        late = t[step & (err > 0.05)]
+        settle = float(late[-1] - self.step_time) if len(late) else 0.0
+        overshoot = float(np.max((p[step, 0] - ref[step, 0]) / self.step_size)) \
+            if np.any(step) else float("nan")
+        steady = (t >= self.pull_start + self.pull_settle) & (t < self.pull_end)
+        pull_error = float(np.linalg.norm(np.mean(p[steady] - ref[steady], axis=0))) \
+            if np.any(steady) else float("nan")
         return hover_rms, settle, max(overshoot, 0.0), pull_error
 
-    def metrics(self, rtf):
-        rows = self.rows
-        hover, settle, overshoot, pull = self.tracking(rows)
-        hover_e, settle_e, overshoot_e, pull_e = self.tracking(self.est_rows)
-        steady = [r for r in rows if self.pull_start + self.pull_settle <= r[0] < self.pull_end]
-        pull_force = sum(math.sqrt(r[13]**2 + r[14]**2) for r in steady) / len(steady) \
-            if steady else float("nan")
-        max_tilt = max((max(abs(r[10]), abs(r[11])) for r in rows), default=0.0)
-        step_time = self.step_sent if self.step_sent is not None else self.step_time
-        # The estimator's own offset during the hover (vi: a random walk since the world
-        # started), and the true hover error without it: what the controller makes of it.
+    def metrics(self, a):
+        t, ref, p = a["truth"]
+        t_e, ref_e, p_e = a["est"]
+        hover, settle, overshoot, pull = self.tracking(t, ref, p)
+        hover_e, settle_e, overshoot_e, pull_e = self.tracking(t_e, ref_e, p_e)
+        steady = (t >= self.pull_start + self.pull_settle) & (t < self.pull_end)
+        pull_force = float(np.mean(np.linalg.norm(a["w"][steady, :2], axis=1))) \
+            if np.any(steady) else float("nan")
+        max_tilt = float(np.max(np.abs(a["c"][:, :2]))) if len(t) else 0.0
+        # The estimator's own offset during the hover (vi: a random walk since t = 0), and the
+        # true hover error without it: what the controller makes of it.
         lo, hi = self.hover_window
-        truth_h = [r for r in rows if lo <= r[0] < hi]
-        est_h = [r for r in self.est_rows if lo <= r[0] < hi]
-        if truth_h and est_h:
-            offset = [sum(r[4 + i] for r in est_h) / len(est_h) -
-                      sum(r[4 + i] for r in truth_h) / len(truth_h) for i in range(3)]
-            debiased = math.sqrt(sum(sum((r[4 + i] - r[1 + i] + offset[i])**2 for i in range(3))
-                                     for r in truth_h) / len(truth_h))
+        h, h_e = (t >= lo) & (t < hi), (t_e >= lo) & (t_e < hi)
+        if np.any(h) and np.any(h_e):
+            offset = np.mean(p_e[h_e], axis=0) - np.mean(p[h], axis=0)
+            debiased = float(np.sqrt(np.mean(np.sum((p[h] - ref[h] + offset) ** 2, axis=1))))
         else:
-            offset, debiased = [float("nan")] * 3, float("nan")
+            offset, debiased = np.full(3, np.nan), float("nan")
         return {
             "hover_pos_rms_debiased_m": debiased,
-            "hover_estimator_offset_m": math.sqrt(sum(o * o for o in offset)),
+            "hover_estimator_offset_m": float(np.linalg.norm(offset)),
             # Ground truth (what the vehicle physically did; includes estimator errors).
             "hover_pos_rms_m": hover,
             "step_settle_s": settle,
@@ -289,44 +220,49 @@ class Driver:
             "step_overshoot_est_frac": overshoot_e,
             "pull_steady_error_est_m": pull_e,
             "pull_true_horizontal_force_N": pull_force,
-            "real_time_factor": rtf,
             "max_tilt_command_deg": math.degrees(max_tilt),
-            "samples": len(rows),
-            "samples_estimate": len(self.est_rows),
-            "step_sent_late_s": step_time - self.step_time,
+            "samples": float(len(t)),
+            "samples_estimate": float(len(t_e)),
         }
 
-    def write(self, rtf):
-        self.rows = sorted(self.rows)  # recording has stopped; a stable copy in time order
-        self.est_rows = sorted(self.est_rows)
-        for r in self.rows + self.est_rows:
-            r[1:4] = self.reference_at(r[0])
-        header = ["t", "ref_x", "ref_y", "ref_z", "x", "y", "z", "est_x", "est_y", "est_z",
-                  "roll_cmd", "pitch_cmd", "thrust_cmd", "fx_true", "fy_true", "fz_true"]
-        outputs.write_csv(os.path.join(self.out_dir, "sim_hover.csv"),
-                          dict(zip(header, zip(*self.rows))))
-        metrics = outputs.drop_non_finite(self.metrics(rtf), TAG)
-        self.plot()
+    def write(self, analysis, rtf):
+        s = self.series
+        cols = {"t": s["t"]}
+        for j, ax in enumerate("xyz"):
+            cols["ref_" + ax] = s["ref"][:, j]
+        for j, ax in enumerate("xyz"):
+            cols[ax] = s["p"][:, j]
+        for j, ax in enumerate("xyz"):
+            cols["est_" + ax] = s["est"][:, j]
+        for j, name in enumerate(("roll_cmd", "pitch_cmd", "thrust_cmd")):
+            cols[name] = s["cmd"][:, j]
+        for j, ax in enumerate("xyz"):
+            cols["f%s_true" % ax] = s["w"][:, j]
+        outputs.write_csv(os.path.join(self.out_dir, "sim_hover.csv"), cols)
+        metrics = self.metrics(analysis)
+        # Wall clock (a machine figure, left out of the determinism comparison).
+        metrics["real_time_factor"] = rtf
+        metrics = outputs.drop_non_finite(metrics, TAG)
+        self.plot(cols)
         # Written last: its presence means the run is complete.
         outputs.write_and_log_metrics(TAG, self.out_dir, metrics)
 
-    def plot(self):
+    def plot(self, c):
         plt = outputs.figure()
-        rows = self.rows
-        t = [r[0] for r in rows]
+        t = c["t"]
         fig, axes = plt.subplots(4, 1, figsize=(10, 11), sharex=True)
         for i, name in enumerate("xyz"):
-            axes[i].plot(t, [r[1 + i] for r in rows], "k--", label="reference")
-            axes[i].plot(t, [r[4 + i] for r in rows], label="true")
-            axes[i].plot(t, [r[7 + i] for r in rows], alpha=0.6, label="estimate")
+            axes[i].plot(t, c["ref_" + name], "k--", label="reference")
+            axes[i].plot(t, c[name], label="true")
+            axes[i].plot(t, c["est_" + name], alpha=0.6, label="estimate")
             axes[i].set_ylabel(name + " [m]")
             axes[i].grid(True)
             for x in (self.step_time, self.pull_start, self.pull_end):
                 axes[i].axvline(x, color="grey", lw=0.5)
         axes[0].legend(loc="upper left")
-        axes[3].plot(t, [math.degrees(r[10]) for r in rows], label="roll cmd [deg]")
-        axes[3].plot(t, [math.degrees(r[11]) for r in rows], label="pitch cmd [deg]")
-        axes[3].plot(t, [r[14] for r in rows], label="true f_y [N]")
+        axes[3].plot(t, np.degrees(c["roll_cmd"]), label="roll cmd [deg]")
+        axes[3].plot(t, np.degrees(c["pitch_cmd"]), label="pitch cmd [deg]")
+        axes[3].plot(t, c["fy_true"], label="true f_y [N]")
         axes[3].set_xlabel("sim time [s]")
         axes[3].grid(True)
         axes[3].legend(loc="upper left")
@@ -335,11 +271,9 @@ class Driver:
 
 
 def main():
-    rospy.init_node(TAG + "_driver")
-    driver = Driver()
-    driver.run()
+    Driver().run()
     return 0
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(node.run_main(main) or 0)

@@ -1,11 +1,15 @@
 #!/usr/bin/env python3
 """Driver of launch/sim_landing.launch: landing detection and auto-disengagement (paper V-D).
 
-The vehicle hovers until its admittance FSM has engaged by itself, then this node sends a
-descent to landing_target_z (below the floor contact, so the MPC keeps pressing down). On the
+The vehicle hovers at its start while its admittance FSM calibrates and engages by itself; from
+the planned sim time experiment_start its desired trajectory (one message from t = 0, sent before
+the world's first step) descends to landing_target_z (below the floor contact, so the MPC keeps
+pressing down). On the
 floor the ground reaction makes the estimated F_z positive (ENU, up); once it exceeds F_bar for
-T_landing the FSM disengages (IDLE) and restores the offset. After observe_after_disengage the
-node stops the recorder and writes into ~out_dir metrics.json, landing.csv and landing.png:
+T_landing the FSM disengages (IDLE) and restores the offset. Observed until T_landing +
+observe_after_disengage after the descent's planned end, judged from the flight recorders
+(world.bag, MAV.bag; the FSM must have engaged by experiment_start), writing into ~out_dir
+metrics.json, landing.csv and landing.png:
 
 - touchdown_s: first ground-truth sample after the descent start with F_z > contact threshold;
 - disengage_s / disengage_delay_s: the FSM's first IDLE after touchdown (status stamp = wrench
@@ -29,7 +33,6 @@ from pfc_scenario import bag as pbag
 from pfc_scenario import node
 from pfc_scenario import outputs
 from pfc_scenario import plots
-from pfc_scenario import stack
 from pfc_scenario import trajectory as ptraj
 from pfc_scenario.flight import AdmittanceFlight
 
@@ -46,30 +49,32 @@ def main():
     speed, ramp, contact_threshold, observe = node.positive_params(
         descent_speed=0.3, descent_ramp_time=0.5, contact_force_threshold=0.5,
         observe_after_disengage=3.0)
-    with open(rospy.get_param("~admittance_config")) as f:  # the FSM's own F_bar
-        f_bar = float(yaml.safe_load(f)["admittance"]["landing"]["force_threshold"])
+    with open(rospy.get_param("~admittance_config")) as f:  # the FSM's own F_bar, T_landing
+        landing = yaml.safe_load(f)["admittance"]["landing"]
+    f_bar, t_landing = float(landing["force_threshold"]), float(landing["duration"])
 
-    def descend(world, traj_pub):
-        t_go, duration = ptraj.send_straight_line(traj_pub, start,
-                                                  [start[0], start[1], target_z], speed, ramp)
-        flight.fsm.watch(IDLE, after=t_go)
-        rospy.loginfo("%s: engaged; descending at %.2f m/s from %.2f s (sim)", TAG, speed, t_go)
-        if stack.wait_or_log(lambda: flight.fsm.first(IDLE) is not None, duration + 10.0, world,
-                             "the FSM disengaging after the landing", TAG):
-            return t_go, flight.fsm.first(IDLE) + observe
-        return t_go, rospy.Time.now().to_sec()
+    def descend(t_go):
+        # The floor stops the vehicle before the line's end; the FSM disengages T_landing after
+        # F_bar is passed: observing T_landing + observe_after_disengage after the line's
+        # planned end covers both.
+        msg, duration = ptraj.hold_then_line(start, [start[0], start[1], target_z], speed, ramp,
+                                             t_go)
+        rospy.loginfo("%s: hold at %s until %.2f s, then descend at %.2f m/s (sim)", TAG, start,
+                      t_go, speed)
+        return msg, t_go + duration + t_landing + observe
 
-    ran = flight.run(descend)
-    if ran is None:
+    end_time = flight.run(descend)
+    if end_time is None:
         return
-    metrics = analyse(flight, ran[0], contact_threshold, f_bar)
+    metrics = analyse(flight, flight.t_go, end_time, contact_threshold, f_bar)
+    metrics["real_time_factor"] = flight.real_time_factor
     outputs.write_and_log_metrics(TAG, flight.out_dir, metrics)
 
 
-def analyse(flight, t_go, contact_threshold, f_bar):
+def analyse(flight, t_go, end_time, contact_threshold, f_bar):
     rec = flight.read_recording(
         lambda m: [m.state, m.offset[0], m.offset[1], m.offset[2], m.landing_progress,
-                   m.wrench[2]], t_go, ("true_wrench", "status", "reference"))
+                   m.wrench[2]], ("true_wrench", "status", "reference"), end_time)
     t, p, f_true_t = rec.t, rec.position, rec.true_force
     (t_s, s), (t_r, r) = rec.raw.status, rec.raw.reference
     m = {"descent_start_s": t_go, "max_truth_gap_s": rec.max_truth_gap_s}

@@ -3,8 +3,9 @@
 
 The vehicle hovers with the admittance controller fully compliant (k = 0 on every axis); the
 world's scripted hand drags it by a 1 m string, stops and lets the string go slack. This node
-sends the hover pose, waits until the world's sim time passes the end of the observation window,
-closes the flight recorders, and writes DIR/metrics.json, DIR/leash.csv and DIR/leash.png:
+sends the hover pose (stamped 0, before the world's first step: the admittance waits for it),
+runs until the world's sim time passes the end of the observation window, closes the flight
+recorders and, from them only, writes DIR/metrics.json, DIR/leash.csv and DIR/leash.png:
 
 - follow_rms_m: RMS over the drag (hand moving) of the change of the horizontal vehicle-hand
   distance from its value when the drag starts (the string stays taut: the vehicle follows);
@@ -67,24 +68,25 @@ def main():
     rospy.loginfo("%s: drag %.2f-%.2f s, release %.2f s, observing until %.2f s (sim time)",
                   TAG, hand.drag_start, hand.drag_end, hand.release, end_time)
 
-    pose_pub = ptraj.hold_at(mav, hover, hover_yaw)  # noqa: F841 (kept: latched)
-    # Lockstep runs many times faster than real time: the world may start only once everything
-    # that observes or takes part in the run is up.
-    stack.wait_for_vehicle_stack(mav, STACK_INPUTS, publishers=(pose_pub,))
-    with stack.loaded_world(TAG) as world:
-        finished = stack.run_until(end_time, world, TAG)
-    if not finished:
+    pose_pub = ptraj.hold_publisher(mav)
+
+    def plan(_starts):  # the hover pose from t = 0, sent before the world's first step
+        return {pose_pub: ptraj.pose(hover, hover_yaw, stamp=rospy.Time(0))}, end_time, None
+
+    ran = stack.fly_planned(TAG, [mav], STACK_INPUTS, {mav: [pose_pub]}, plan)
+    if ran is None:
         return
     bags = pbag.close_flight_logs(pbag.flight_logs(out_dir, [mav]))
-    metrics = analyse(bags, mav, hand, observe, out_dir)
+    metrics = analyse(bags, mav, hand, observe, out_dir, end_time)
+    metrics["real_time_factor"] = ran[1]
     outputs.write_and_log_metrics(TAG, out_dir, metrics)
 
 
-def analyse(bag_path, mav, hand, observe, out_dir):
+def analyse(bag_path, mav, hand, observe, out_dir, end_time):
     topics = pbag.vehicle_topics(mav)
     extractors = pbag.vehicle_extractors(topics, lambda m: [m.state, float(m.stale_wrench)])
     extractors["/ground_truth/wire_tensions"] = lambda m: [max(m.data) if len(m.data) else 0.0]
-    data = pbag.read_topics(bag_path, extractors)
+    data = pbag.read_topics(bag_path, extractors, until=end_time)
     t_truth, p_truth = data[topics.odometry]
     if len(t_truth) < 100:
         raise RuntimeError("only %d ground-truth samples in %s" % (len(t_truth), bag_path))

@@ -10,7 +10,6 @@ Run through launch/sim_transport.launch; `--help` prints this text.
 import math
 import os
 import sys
-import time
 
 import numpy as np
 import rospy
@@ -84,22 +83,6 @@ class Schedule:
         self.end = max(p.end_time for p in self.profiles.values())
 
 
-def start_positions(names, world="/mujoco_world", timeout=60.0):
-    """{name: (x, y, z)} of every vehicle at t = 0, from the world's ~initial_state parameters
-    (set before its first step): the plan does not depend on when the driver starts."""
-    deadline = time.monotonic() + timeout
-    while not rospy.has_param(world + "/initial_state/vehicles"):
-        if rospy.is_shutdown() or time.monotonic() > deadline:
-            raise RuntimeError("no %s/initial_state after %.0f s: is the world loaded?"
-                               % (world, timeout))
-        time.sleep(0.05)
-    known = rospy.get_param(world + "/initial_state/vehicles")
-    missing = sorted(set(names) - set(known))
-    if missing:
-        raise RuntimeError("the world has no vehicle %s" % missing)
-    return {n: tuple(rospy.get_param("%s/initial_state/%s/position" % (world, n))) for n in names}
-
-
 def fly(cfg, names):
     """Connects a latched trajectory publisher to every vehicle's stack, loads the world, plans
     from its state at t = 0 and sends every vehicle's whole profile as one trajectory stamped on
@@ -111,7 +94,7 @@ def fly(cfg, names):
         stack.wait_for_vehicle_stack(n, STACK_INPUTS, publishers=(pubs[n],))
     with stack.loaded_world(TAG, wait_for_clock=False) as world:
         # The plan starts at t = 0, from the world's initial state.
-        schedule = Schedule(cfg, start_positions(names), 0.0)
+        schedule = Schedule(cfg, stack.start_positions(names, world_process=world), 0.0)
         rospy.loginfo("transport: master %s, slaves %s, %.0f s of sim time", cfg["master"],
                       cfg["slaves"], schedule.end - schedule.t0)
         for name, prof in schedule.profiles.items():

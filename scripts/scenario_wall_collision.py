@@ -1,12 +1,15 @@
 #!/usr/bin/env python3
 """Driver of launch/sim_wall_collision.launch: collision with a wall (paper VI-C, Fig. 6-7).
 
-The vehicle (mocap stand-in) hovers at its start until the admittance FSM has engaged by itself
-(the collision check runs only while calibrating or engaged), then this node sends a desired
-trajectory toward the wall at y = -1.94 m at approach_speed. On impact the ForceEstimator's
+The vehicle (mocap stand-in) hovers at its start while the admittance FSM calibrates and
+engages by itself (the collision check runs only while calibrating or engaged); from the planned
+sim time experiment_start its desired trajectory (one message from t = 0, sent before the
+world's first step) flies toward the wall at y = -1.94 m at approach_speed. On impact the ForceEstimator's
 wrench crosses the FSM's collision threshold and the FSM switches to its pre-stored safe
-position, which the LinearMpc flies to. After observe_after_detection the node stops the
-recorder and writes into ~out_dir metrics.json, wall_collision.csv, wall_collision.png:
+position, which the LinearMpc flies to. Observed until observe_after_detection after the
+line's planned end, judged from the flight recorders (world.bag, MAV.bag; the FSM must have
+engaged by experiment_start), writing into ~out_dir metrics.json, wall_collision.csv,
+wall_collision.png:
 
 - detection_latency_s: FSM entering COLLISION (status stamp = the wrench's stamp) minus the true
   contact onset (first ground-truth sample with |F| > contact_force_threshold); paper 0.042 s;
@@ -29,7 +32,6 @@ from pfc_scenario import bag as pbag
 from pfc_scenario import node
 from pfc_scenario import outputs
 from pfc_scenario import plots
-from pfc_scenario import stack
 from pfc_scenario import trajectory as ptraj
 from pfc_scenario.flight import AdmittanceFlight
 
@@ -39,7 +41,7 @@ WALL_Y = -1.94  # m, the wall face of the scene wall_runup (for the plot)
 
 
 def main():
-    flight = AdmittanceFlight(TAG, [0.0, 1.0, 1.0], watch=(COLLISION,))
+    flight = AdmittanceFlight(TAG, [0.0, 1.0, 1.0])
     start = flight.start
     speed, accel_time, contact_threshold, contact_gap, observe = node.positive_params(
         approach_speed=1.2, approach_acceleration_time=0.8, contact_force_threshold=0.5,
@@ -51,22 +53,21 @@ def main():
         "settle_window", 1.0, lambda v: node.is_positive(v) and v < observe,
         "must be > 0 and < observe_after_detection"))
 
-    def approach(world, traj_pub):
-        t_go, duration = ptraj.send_straight_line(traj_pub, start,
-                                                  [start[0], target_y, start[2]], speed,
-                                                  accel_time)
-        rospy.loginfo("%s: engaged; approach at %.2f m/s from %.2f s (sim)", TAG, speed, t_go)
-        # Until the detection (or the trajectory has ended without one), then observe.
-        stack.wait_or_log(lambda: flight.fsm.first(COLLISION) is not None,
-                          t_go + duration + 2.0 - rospy.Time.now().to_sec(), world,
-                          "the FSM detecting the collision", TAG)
-        detected = flight.fsm.first(COLLISION)
-        return t_go, (detected if detected is not None else rospy.Time.now().to_sec()) + observe
+    def approach(t_go):
+        # The wall stops the vehicle before the line's end: observing until the line would
+        # have ended plus observe_after_detection covers the detection and the retreat.
+        msg, duration = ptraj.hold_then_line(start, [start[0], target_y, start[2]], speed,
+                                             accel_time, t_go)
+        rospy.loginfo("%s: hold at %s until %.2f s, then approach at %.2f m/s (sim)", TAG,
+                      start, t_go, speed)
+        return msg, t_go + duration + observe
 
-    ran = flight.run(approach)
-    if ran is None:
+    end_time = flight.run(approach)
+    if end_time is None:
         return
-    metrics = analyse(flight, *ran, contact_threshold, contact_gap, settle_window)
+    metrics = analyse(flight, flight.t_go, end_time, contact_threshold, contact_gap,
+                      settle_window)
+    metrics["real_time_factor"] = flight.real_time_factor
     outputs.write_and_log_metrics(TAG, flight.out_dir, metrics)
 
 
@@ -83,8 +84,8 @@ def episodes(t, active, gap):
 
 def analyse(flight, t_go, end_time, contact_threshold, contact_gap, settle_window):
     rec = flight.read_recording(
-        lambda m: [m.state, m.safe_position.x, m.safe_position.y, m.safe_position.z], t_go,
-        ("true_wrench", "wrench", "status"))
+        lambda m: [m.state, m.safe_position.x, m.safe_position.y, m.safe_position.z],
+        ("true_wrench", "wrench", "status"), end_time)
     t, p, f_true_t, f_est_t = rec.t, rec.position, rec.true_force, rec.estimated_force
     (t_e, f_est), (t_s, s) = rec.raw.wrench, rec.raw.status
     f_true_n = np.linalg.norm(f_true_t, axis=1)

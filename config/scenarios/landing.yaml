@@ -11,4 +11,4 @@ descent_speed: 0.5                # m/s: the floor is met at 0.5 m/s, so the MPC
 descent_ramp_time: 0.5            # s, smooth speed changes at both ends
 contact_force_threshold: 0.5      # N, true F_z above this is touchdown (truth has no noise)
 observe_after_disengage: 3.0      # s on the ground after the FSM disengaged
-engage_timeout: 20.0              # s (sim) for the FSM to engage by itself
+experiment_start: 5.0             # s (sim), planned: the FSM calibrates (2 s) and engages before

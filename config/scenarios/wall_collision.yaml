@@ -7,4 +7,4 @@ contact_force_threshold: 0.5      # N, |F_true| above this is contact (truth has
 contact_gap: 0.2                  # s without contact that separates two impacts
 observe_after_detection: 6.0      # s of flight to the safe position after the detection
 settle_window: 1.0                # s, the settled position is the mean over the last window
-engage_timeout: 20.0              # s (sim) for the FSM to engage by itself
+experiment_start: 5.0             # s (sim), planned: the FSM calibrates (2 s) and engages before

@@ -1,4 +1,5 @@
-"""The end-of-run handshake with `rosbag record` and reading its bag into numpy arrays."""
+"""The end-of-run handshake with the flight recorders (and `rosbag record`) and reading bags
+into numpy arrays."""
 import collections
 import os
 import time
@@ -40,26 +41,83 @@ def flight_logs(out_dir, vehicles):
     return logs
 
 
+class RecorderCounters:
+    """The FlightRecorders' counters from their diagnostics (/diagnostics, 1 Hz wall timer):
+    bag_file -> {key: int} of the latest status whose summary says the bag is closed (or an
+    ERROR: drops or write errors)."""
+
+    COUNTERS = ("received", "written", "dropped_queue_full", "write_errors")
+
+    def __init__(self):
+        from diagnostic_msgs.msg import DiagnosticArray
+        self.closed = {}
+        self._sub = rospy.Subscriber("/diagnostics", DiagnosticArray, self._on, queue_size=50)
+
+    def _on(self, msg):
+        for st in msg.status:
+            values = {kv.key: kv.value for kv in st.values}
+            if "bag_file" not in values or "dropped_queue_full" not in values:
+                continue
+            if st.message != "closed" and st.level < 2:
+                continue  # still recording: its counters may grow
+            try:
+                counts = {k: int(values[k]) for k in self.COUNTERS}
+            except (KeyError, ValueError):
+                continue
+            self.closed[os.path.realpath(values["bag_file"])] = counts
+
+    def wait(self, path, timeout):
+        key = os.path.realpath(path)
+        deadline = time.monotonic() + timeout
+        while key not in self.closed:
+            if rospy.is_shutdown() or time.monotonic() > deadline:
+                raise RuntimeError("no closed-bag diagnostics for %s within %.0f s" % (path, timeout))
+            time.sleep(0.05)
+        return self.closed[key]
+
+    def close(self):
+        self._sub.unregister()
+
+
+def incomplete(counts):
+    """Why a recorder's counters (RecorderCounters) mean an incomplete flight log, or None."""
+    if counts["dropped_queue_full"] != 0:
+        return "%d messages dropped (queue full)" % counts["dropped_queue_full"]
+    if counts["write_errors"] != 0:
+        return "%d write errors" % counts["write_errors"]
+    if counts["written"] != counts["received"]:
+        return "%d of %d received messages written" % (counts["written"], counts["received"])
+    return None
+
+
 def close_flight_logs(logs, timeout=60.0):
     """Closes every FlightRecorder of `logs` (flight_logs) through its ~close service and returns
-    the bag paths. Raises RuntimeError if a recorder is missing, dropped a message or failed to
-    write: a judge never reads an incomplete flight log."""
+    the bag paths. Whether anything was lost is decided from the recorder's own counters (its
+    diagnostics `dropped_queue_full`, `write_errors`, `received` = `written` once closed), not
+    from the reply's text. Raises RuntimeError if a recorder is missing, failed, dropped or did
+    not write a message: a judge never reads an incomplete flight log."""
     from std_srvs.srv import Trigger
-    paths = []
-    for service, path in logs:
-        rospy.wait_for_service(service, timeout=timeout)
-        res = rospy.ServiceProxy(service, Trigger)()
-        if not res.success:
-            raise RuntimeError("%s failed: %s" % (service, res.message))
-        if " 0 dropped" not in res.message or " 0 write errors" not in res.message:
-            raise RuntimeError("%s: incomplete flight log: %s" % (service, res.message))
-        rospy.loginfo("%s", res.message)
-        deadline = time.monotonic() + timeout
-        while not os.path.exists(path) or os.path.exists(path + ".active"):
-            if time.monotonic() > deadline:
-                raise RuntimeError("%s did not appear within %.0f s" % (path, timeout))
-            time.sleep(0.05)
-        paths.append(path)
+    counters = RecorderCounters()
+    try:
+        for service, _ in logs:
+            rospy.wait_for_service(service, timeout=timeout)
+            res = rospy.ServiceProxy(service, Trigger)()
+            if not res.success:
+                raise RuntimeError("%s failed: %s" % (service, res.message))
+            rospy.loginfo("%s", res.message)
+        paths = []
+        for service, path in logs:
+            why = incomplete(counters.wait(path, timeout))
+            if why is not None:
+                raise RuntimeError("%s: incomplete flight log %s: %s" % (service, path, why))
+            deadline = time.monotonic() + timeout
+            while not os.path.exists(path) or os.path.exists(path + ".active"):
+                if time.monotonic() > deadline:
+                    raise RuntimeError("%s did not appear within %.0f s" % (path, timeout))
+                time.sleep(0.05)
+            paths.append(path)
+    finally:
+        counters.close()
     return paths
 
 
@@ -97,10 +155,12 @@ def vehicle_extractors(topics, status):
             topics.wrench: wrench_force, topics.status: status, topics.reference: position_xyz}
 
 
-def read_topics(bag_path, extractors):
+def read_topics(bag_path, extractors, until=None):
     """extractors: topic -> function(msg) -> list of floats. Returns topic -> (t, values) arrays,
     t from the message header stamp when it has one, else the bag receive time. bag_path may be
-    a list of bags (the flight logs of the world and of each vehicle): each topic from one."""
+    a list of bags (the flight logs of the world and of each vehicle): each topic from one.
+    `until` [s sim]: messages after it are left out (the recorders close some wall-clock time
+    after the scenario's end: what they got meanwhile is no part of the run)."""
     rows = {topic: ([], []) for topic in extractors}
     paths = [bag_path] if isinstance(bag_path, str) else list(bag_path)
     for path in paths:
@@ -108,6 +168,8 @@ def read_topics(bag_path, extractors):
             for topic, msg, t_recv in bag.read_messages(topics=list(extractors.keys())):
                 header = getattr(msg, "header", None)
                 t = header.stamp.to_sec() if header is not None else t_recv.to_sec()
+                if until is not None and t > until:
+                    continue
                 rows[topic][0].append(t)
                 rows[topic][1].append(extractors[topic](msg))
     out = {}

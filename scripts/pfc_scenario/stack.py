@@ -98,6 +98,101 @@ def stop_world(process):
             process.kill()
 
 
+WORLD_DIAGNOSTIC = "MuJoCo world"  # the world nodelet's diagnostic status name (its suffix)
+
+
+class _WorldRefusal:
+    """Listens on /diagnostics for the world's refusal of its configuration (ERROR status
+    "configuration refused", value `error` = the reason), so a driver fails at once instead of
+    waiting for parameters the world will never set."""
+
+    def __init__(self):
+        from diagnostic_msgs.msg import DiagnosticArray
+        self.reason = None
+        self._sub = rospy.Subscriber("/diagnostics", DiagnosticArray, self._on, queue_size=20)
+
+    def _on(self, msg):
+        for st in msg.status:
+            if st.name.endswith(WORLD_DIAGNOSTIC) and st.message == "configuration refused":
+                values = {kv.key: kv.value for kv in st.values}
+                self.reason = values.get("error", st.message)
+
+    def close(self):
+        self._sub.unregister()
+
+
+def start_positions(names, world_process=None, world="/mujoco_world", timeout=60.0):
+    """{name: (x, y, z)} of every vehicle at t = 0, from the world's ~initial_state parameters
+    (set before its first step): the plan does not depend on when the driver starts.
+
+    Fails fast with a clear RuntimeError: at once when the world refused its configuration (its
+    ERROR diagnostic) or its loader `world_process` exited, when a vehicle of `names` is not in
+    the world, and after `timeout` wall s without ~initial_state."""
+    key = world + "/initial_state/vehicles"
+    refusal = _WorldRefusal()
+    deadline = time.monotonic() + timeout
+    try:
+        while not rospy.has_param(key):
+            if rospy.is_shutdown():
+                raise rospy.ROSInterruptException("shutdown while waiting for %s" % key)
+            if refusal.reason is not None:
+                raise RuntimeError("the world refused its configuration (%s): no %s"
+                                   % (refusal.reason, key))
+            if world_process is not None and world_process.poll() is not None:
+                raise RuntimeError("the world nodelet loader exited (code %s) before setting %s"
+                                   % (world_process.returncode, key))
+            if time.monotonic() > deadline:
+                raise RuntimeError("no %s after %.0f s: is the world loaded?" % (key, timeout))
+            time.sleep(0.02)
+    finally:
+        refusal.close()
+    known = list(rospy.get_param(key))
+    missing = [n for n in names if n not in known]
+    if missing:
+        raise RuntimeError("the world has no vehicle %s (it has %s)" % (missing, known))
+    out = {}
+    for n in names:
+        p = rospy.get_param("%s/initial_state/%s/position" % (world, n), None)
+        if not (isinstance(p, list) and len(p) == 3 and all(isinstance(v, (int, float)) for v in p)):
+            raise RuntimeError("%s/initial_state/%s/position is %r, not 3 numbers" % (world, n, p))
+        out[n] = tuple(float(v) for v in p)
+    return out
+
+
+class WallClock:
+    """Wall-clock seconds of a run and its real-time factor (sim s / wall s): a machine figure,
+    never a flight metric (the determinism check leaves `real_time_factor` out)."""
+
+    def __init__(self):
+        self.wall0 = time.monotonic()
+        self.sim0 = rospy.Time.now().to_sec()
+
+    def real_time_factor(self):
+        wall = time.monotonic() - self.wall0
+        return (rospy.Time.now().to_sec() - self.sim0) / max(wall, 1e-9)
+
+
+def fly_planned(tag, mavs, stack_inputs, publishers, plan):
+    """The lockstep scenario's run, no input on wall-clock timing: waits until every vehicle
+    manager `/<mav>/<mav>_manager` has subscribed `stack_inputs` and each publisher in
+    `publishers` ({mav: [publisher]}) has a subscriber, loads the world (it waits at step 0 for
+    the stacks' first commands), calls plan(starts) with the world's initial vehicle positions
+    ({mav: (x, y, z)}) -> ({publisher: message}, end_time [s sim], result), publishes every
+    message before the world's first step and runs until end_time. Returns (result, real-time
+    factor), None on ROS shutdown."""
+    for mav in mavs:
+        wait_for_vehicle_stack(mav, stack_inputs, publishers=publishers.get(mav, ()))
+    with loaded_world(tag, wait_for_clock=False) as world:
+        starts = start_positions(mavs, world_process=world)
+        messages, end_time, result = plan(starts)
+        for publisher, message in messages.items():
+            publisher.publish(message)
+        clock = WallClock()
+        if not run_until(end_time, world, tag):
+            return None
+        return result, clock.real_time_factor()
+
+
 def run_until(end_time, world, tag, on_tick=None, log_period=10.0, pace=None):
     """Sleeps until sim time reaches end_time; on_tick(now) is called every loop, pace() sleeps
     between loops (default 5 ms wall; e.g. a rospy.Rate's sleep). Raises RuntimeError if the

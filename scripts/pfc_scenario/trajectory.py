@@ -1,5 +1,6 @@
 """Desired poses and straight-line desired trajectories for the admittance controller's inputs
 (`desired_pose`, `desired_trajectory`), stamped on sim time."""
+import copy
 import math
 
 import numpy as np
@@ -46,6 +47,21 @@ def send_straight_line(publisher, start, end, speed, ramp_time, lead=0.5):
     msg, duration = straight_line(start, end, speed, ramp_time, t0)
     publisher.publish(msg)
     return t0, duration
+
+
+def hold_then_line(start, end, speed, ramp_time, t_go, frame="world"):
+    """One desired trajectory from t = 0: hold at `start` until sim time t_go, then
+    straight_line(start, end, ...) (held at `end` after it). Stamped 0, sent before the world
+    steps: the experiment's start is planned, not a wall-clock event. Returns (message,
+    duration of the line)."""
+    if not t_go > 0.0:
+        raise ValueError("hold_then_line: t_go must be > 0, got %r" % (t_go,))
+    msg, duration = straight_line(start, end, speed, ramp_time, 0.0, frame=frame)
+    first = copy.deepcopy(msg.points[0])
+    for point in msg.points:
+        point.time_from_start = rospy.Duration.from_sec(point.time_from_start.to_sec() + t_go)
+    msg.points.insert(0, first)  # time_from_start 0: the hold
+    return msg, duration
 
 
 def trapezoid(distance, speed, ramp_time):

@@ -51,13 +51,46 @@ def _free_port(preferred):
     raise RuntimeError("no free TCP port near %d" % preferred)
 
 
-def isolation(slot, use_netns):
+def isolation(slot, use_netns, lcm_port_base=LCM_PORT_BASE):
     """Master port and LCM URL of the run in `slot` (0 .. jobs-1). ttl=0 keeps LCM on the host."""
     if use_netns:
         master, lcm_port = MASTER_PORT_IN_NAMESPACE, LCM_PORT_IN_NAMESPACE
     else:
-        master, lcm_port = _free_port(MASTER_PORT_BASE + 10 * slot), LCM_PORT_BASE + slot
+        master, lcm_port = _free_port(MASTER_PORT_BASE + 10 * slot), lcm_port_base + slot
     return master, "udpm://%s:%d?ttl=0" % (LCM_GROUP, lcm_port)
+
+
+def roslaunch_command(build, master_port, launch, args):
+    """roslaunch of passive_force_control's `launch` with its own master on `master_port`, in
+    the devel space of the catkin folder `build`."""
+    setup = os.path.join(build, "devel", "setup.bash")
+    inner = ["roslaunch", "-p", str(master_port), "passive_force_control", launch] + list(args)
+    return ["bash", "-c", "set +u; source %s; exec \"$@\"" % shlex.quote(setup), "sweep"] + inner
+
+
+def isolated_command(cmd, use_netns):
+    """`cmd` in a network namespace of its own (loopback with a multicast route) if use_netns."""
+    if not use_netns:
+        return list(cmd)
+    return ["unshare", "-n", "sh", "-c", _NETNS_SETUP + ' && exec "$@"', "sweep-netns"] + list(cmd)
+
+
+def run_environment(ros_home, master_port, lcm_url):
+    """The environment of one isolated run: its master, ROS_HOME (and log folder), LCM URL; no
+    inherited package paths (the devel space's setup.bash sets them)."""
+    env = dict(os.environ)
+    env["PATH"] = "/usr/bin:/bin:/usr/sbin:/sbin:" + env.get("PATH", "")
+    for k in ("ROS_PACKAGE_PATH", "CMAKE_PREFIX_PATH"):
+        env.pop(k, None)
+    env.update({
+        "ROS_MASTER_URI": "http://localhost:%d" % master_port,
+        "ROS_HOSTNAME": "localhost",
+        "ROS_HOME": ros_home,
+        "ROS_LOG_DIR": os.path.join(ros_home, "log"),
+        "PFC_LCM_URL": lcm_url,
+        "LCM_DEFAULT_URL": lcm_url,
+    })
+    return env
 
 
 def _fmt(v):
@@ -86,10 +119,8 @@ def build_command(run, grid, paths, master_port, lcm_url):
             else:
                 cmd.append(part.format(args=" ".join(args), **values))
     else:
-        setup = os.path.join(paths["build"], "devel", "setup.bash")
-        inner = ["roslaunch", "-p", str(master_port), "passive_force_control",
-                 "sim_%s.launch" % run["scenario"]] + args
-        cmd = ["bash", "-c", "set +u; source %s; exec \"$@\"" % shlex.quote(setup), "sweep"] + inner
+        cmd = roslaunch_command(paths["build"], master_port, "sim_%s.launch" % run["scenario"],
+                                args)
     return run_dir, out_dir, cmd
 
 
@@ -104,21 +135,9 @@ def run_one(run, grid, paths, slot, use_netns):
         p = os.path.join(out_dir if stale == "metrics.json" else run_dir, stale)
         if os.path.exists(p):
             os.remove(p)
-    env = dict(os.environ)
-    env["PATH"] = "/usr/bin:/bin:/usr/sbin:/sbin:" + env.get("PATH", "")
-    for k in ("ROS_PACKAGE_PATH", "CMAKE_PREFIX_PATH"):
-        env.pop(k, None)
-    env.update({
-        "ROS_MASTER_URI": "http://localhost:%d" % master_port,
-        "ROS_HOSTNAME": "localhost",
-        "ROS_HOME": ros_home,
-        "ROS_LOG_DIR": os.path.join(ros_home, "log"),
-        "PFC_LCM_URL": lcm_url,
-        "LCM_DEFAULT_URL": lcm_url,
-        "PFC_SWEEP_RUN": run["id"],
-    })
-    if use_netns:
-        cmd = ["unshare", "-n", "sh", "-c", _NETNS_SETUP + ' && exec "$@"', "sweep-netns"] + cmd
+    env = run_environment(ros_home, master_port, lcm_url)
+    env["PFC_SWEEP_RUN"] = run["id"]
+    cmd = isolated_command(cmd, use_netns)
     with open(os.path.join(run_dir, "command.txt"), "w") as f:
         f.write(" ".join(shlex.quote(c) for c in cmd) + "\n")
     start = time.monotonic()
@@ -136,7 +155,7 @@ def run_one(run, grid, paths, slot, use_netns):
                 status = "ok" if returncode == 0 else "failed"
             except subprocess.TimeoutExpired:
                 status = "timeout"
-                _stop(proc)
+                stop(proc)
                 returncode = proc.returncode
     wall = time.monotonic() - start
     metrics, note = {}, ""
@@ -164,7 +183,7 @@ def run_one(run, grid, paths, slot, use_netns):
     return result
 
 
-def _stop(proc):
+def stop(proc):
     """SIGINT to the run's process group (roslaunch shuts down cleanly), then SIGKILL."""
     for sig, grace in ((signal.SIGINT, KILL_GRACE_S), (signal.SIGKILL, 5.0)):
         try:
