@@ -35,6 +35,8 @@ if(CATKIN_ENABLE_TESTING)
       set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_sim_${test}.test
         PROPERTIES RUN_SERIAL TRUE)
     endforeach()
+    # Bad starts of a driver (pfc_scenario.stack.start_positions): refused world, unknown vehicle.
+    add_rostest(test/scenarios/start_positions.test DEPENDENCIES pfc_world_nodelet)
     # Bit for bit: a short transport three times (seed 5, seed 5 on a loaded machine, seed 6).
     add_test(NAME pfc_determinism_transport
       COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/determinism/check_determinism.py
