@@ -39,6 +39,10 @@
     <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen" required="true">
       <param name="num_worker_threads" value="$(arg num_worker_threads)"/>
     </node>
+    <!-- The nodelet loaders below only load their nodelet and keep its bond (steady-clock
+         timers): without /clock they are not woken at every lockstep step (the nodelets run on
+         the manager's clock; none of them uses /clock itself). -->
+    <remap from="/clock" to="/clock_unused_by_nodelet_loaders"/>
     <include if="$(eval record_bag != '')" file="$(find passive_force_control)/launch/include/flight_recorder.launch.xml">
       <arg name="manager" value="$(arg manager)"/>
       <arg name="bag_file" value="$(arg record_bag)"/>

@@ -64,12 +64,16 @@
   <node if="$(arg load)" pkg="nodelet" type="nodelet" name="mujoco_world"
         args="load passive_force_control/MujocoWorld $(arg manager)" output="screen" required="true"/>
 
-  <include if="$(eval record_bag != '')" file="$(find passive_force_control)/launch/include/flight_recorder.launch.xml">
-    <arg name="manager" value="$(arg manager)"/>
-    <arg name="bag_file" value="$(arg record_bag)"/>
-    <arg name="preset" value="world"/>
-    <arg name="topics" value="$(arg record_topics)"/>
-  </include>
+  <!-- The recorder's loader keeps only a bond (steady clock): not woken by /clock at every step. -->
+  <group>
+    <remap from="/clock" to="/clock_unused_by_nodelet_loaders"/>
+    <include if="$(eval record_bag != '')" file="$(find passive_force_control)/launch/include/flight_recorder.launch.xml">
+      <arg name="manager" value="$(arg manager)"/>
+      <arg name="bag_file" value="$(arg record_bag)"/>
+      <arg name="preset" value="world"/>
+      <arg name="topics" value="$(arg record_topics)"/>
+    </include>
+  </group>
 
   <node if="$(arg rviz)" pkg="rviz" type="rviz" name="rviz"
         args="-d $(arg rviz_config)"/>
