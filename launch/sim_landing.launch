@@ -1,11 +1,12 @@
 <!-- Landing detection and auto-disengagement (paper V-D), closed loop in the MuJoCo world: one
-     Firefly with the full stack (HardwareBridge, ForceEstimator, AdmittanceController as a
-     transport slave: compliant x/y, k_z = 10 N/m; LinearMpc), VI stand-in. From the planned experiment_start (the FSM
-     has engaged by itself by then; the judge checks it) it descends to below the floor; on the ground the
-     estimated F_z exceeds F_bar and after T_landing the FSM disengages (IDLE) and restores the
-     offset. Ends by itself; writes OUT_DIR/metrics.json (disengage_delay_s,
-     reference_drift_m, ...), OUT_DIR/landing.csv, OUT_DIR/landing.png and the flight logs world.bag, MAV.bag
-     it measured them from.
+     Firefly with the full stack (HardwareBridge, ForceEstimator, AdmittanceController in the
+     master role: every axis disabled; LinearMpc), mocap stand-in. From the planned
+     experiment_start (the FSM has engaged by itself by then; the judge checks it) it descends
+     to below the floor; on the ground the estimated F_z exceeds F_bar and after T_landing the
+     FSM disengages (IDLE) and restores the offset. Ends by itself; writes OUT_DIR/metrics.json
+     (disengage_delay_s, reference_drift_m, ...), OUT_DIR/landing.csv, OUT_DIR/landing.png and
+     the flight logs world.bag, MAV.bag it measured them from. The whole input is planned on
+     sim time and sent before the world steps.
        roslaunch passive_force_control sim_landing.launch out_dir:=/tmp/landing seed:=3 -->
 <launch>
   <arg name="out_dir" default="$(find passive_force_control)/out/landing"/>

@@ -1,11 +1,12 @@
 <!-- Wall collision (paper VI-C, Fig. 6-7), closed loop in the MuJoCo world: one Firefly with the
      full stack (HardwareBridge, ForceEstimator, AdmittanceController with every axis disabled
-     but collision safety on, LinearMpc), mocap stand-in. From the planned experiment_start (the FSM has
-     engaged by then; the judge checks it) the vehicle flies at approach_speed toward the wall at y = -1.94 m; the impact drives the
-     estimated |F| past the FSM's collision threshold and the FSM switches to its pre-stored
-     safe position. Ends by itself; writes OUT_DIR/metrics.json (detection_latency_s,
-     peak_force_N, safe_retreat_m, ...), OUT_DIR/wall_collision.csv, .png and the flight logs world.bag, MAV.bag
-     it measured them from.
+     but collision safety on, LinearMpc), mocap stand-in. From the planned experiment_start (the
+     FSM has engaged by then; the judge checks it) the vehicle flies at approach_speed toward the
+     wall at y = -1.94 m; the impact drives the estimated |F| past the FSM's collision threshold
+     and the FSM switches to its pre-stored safe position. Ends by itself; writes
+     OUT_DIR/metrics.json (detection_latency_s, peak_force_N, safe_retreat_m, ...),
+     OUT_DIR/wall_collision.csv, .png and the flight logs world.bag, MAV.bag it measured them
+     from. The whole input is planned on sim time and sent before the world steps.
        roslaunch passive_force_control sim_wall_collision.launch out_dir:=/tmp/wall seed:=3 -->
 <launch>
   <arg name="out_dir" default="$(find passive_force_control)/out/wall_collision"/>
