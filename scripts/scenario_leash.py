@@ -3,7 +3,7 @@
 
 The vehicle hovers with the admittance controller fully compliant (k = 0 on every axis); the
 world's scripted hand drags it by a 1 m string, stops and lets the string go slack. This node
-sends the hover pose (stamped 0, before the world's first step: the admittance waits for it),
+sends the hover pose (stamped 0, before it loads the world: the admittance waits for it),
 runs until the world's sim time passes the end of the observation window, closes the flight
 recorders and, from them only, writes DIR/metrics.json, DIR/leash.csv and DIR/leash.png:
 
@@ -70,10 +70,11 @@ def main():
 
     pose_pub = ptraj.hold_publisher(mav)
 
-    def plan(_starts):  # the hover pose from t = 0, sent before the world's first step
+    def plan(_starts):  # the hover pose from t = 0, sent before the world is loaded
         return {pose_pub: ptraj.pose(hover, hover_yaw, stamp=rospy.Time(0))}, end_time, None
 
-    ran = stack.fly_planned(TAG, [mav], STACK_INPUTS, {mav: [pose_pub]}, plan)
+    ran = stack.fly_planned(TAG, [mav], STACK_INPUTS, {mav: [pose_pub]}, plan,
+                            from_initial_state=False)
     if ran is None:
         return
     bags = pbag.close_flight_logs(pbag.flight_logs(out_dir, [mav]))

@@ -35,9 +35,9 @@ class AdmittanceFlight:
         self.real_time_factor = None
 
     def run(self, plan):
-        """Connects the desired-trajectory publisher to the stack, loads the world, calls
-        plan(t_go) -> (desired trajectory from t = 0, end time [s sim]), sends it before the
-        first step, runs to the end and closes the flight recorders. Returns the end time, None
+        """Connects the desired-trajectory publisher to the stack, calls plan(t_go) -> (desired
+        trajectory from t = 0, end time [s sim]) and sends it, then loads the world (the plan
+        starts at ~start_position, it needs nothing of the world's state), runs to the end and closes the flight recorders. Returns the end time, None
         on shutdown."""
         outputs.clear_stale_metrics(self.out_dir)
         traj_pub = trajectory.trajectory_publisher(self.mav)
@@ -47,7 +47,7 @@ class AdmittanceFlight:
             return {traj_pub: msg}, end_time, end_time
 
         ran = stack.fly_planned(self.tag, [self.mav], STACK_INPUTS, {self.mav: [traj_pub]},
-                                planned)
+                                planned, from_initial_state=False)
         if ran is None:
             return None
         end_time, self.real_time_factor = ran

@@ -121,15 +121,19 @@ class _WorldRefusal:
         self._sub.unregister()
 
 
-def start_positions(names, world_process=None, world="/mujoco_world", timeout=60.0):
+def start_positions(names, world_process=None, world="/mujoco_world", timeout=60.0,
+                    refusal=None):
     """{name: (x, y, z)} of every vehicle at t = 0, from the world's ~initial_state parameters
     (set before its first step): the plan does not depend on when the driver starts.
 
     Fails fast with a clear RuntimeError: at once when the world refused its configuration (its
     ERROR diagnostic) or its loader `world_process` exited, when a vehicle of `names` is not in
-    the world, and after `timeout` wall s without ~initial_state."""
+    the world, and after `timeout` wall s without ~initial_state. `refusal`: a _WorldRefusal
+    subscribed before the world was loaded (else one is made here)."""
     key = world + "/initial_state/vehicles"
-    refusal = _WorldRefusal()
+    own = refusal is None
+    if own:
+        refusal = _WorldRefusal()
     deadline = time.monotonic() + timeout
     try:
         while not rospy.has_param(key):
@@ -143,9 +147,10 @@ def start_positions(names, world_process=None, world="/mujoco_world", timeout=60
                                    % (world_process.returncode, key))
             if time.monotonic() > deadline:
                 raise RuntimeError("no %s after %.0f s: is the world loaded?" % (key, timeout))
-            time.sleep(0.02)
+            time.sleep(0.005)
     finally:
-        refusal.close()
+        if own:
+            refusal.close()
     known = list(rospy.get_param(key))
     missing = [n for n in names if n not in known]
     if missing:
@@ -172,25 +177,40 @@ class WallClock:
         return (rospy.Time.now().to_sec() - self.sim0) / max(wall, 1e-9)
 
 
-def fly_planned(tag, mavs, stack_inputs, publishers, plan):
+def fly_planned(tag, mavs, stack_inputs, publishers, plan, from_initial_state=True):
     """The lockstep scenario's run, no input on wall-clock timing: waits until every vehicle
     manager `/<mav>/<mav>_manager` has subscribed `stack_inputs` and each publisher in
     `publishers` ({mav: [publisher]}) has a subscriber, loads the world (it waits at step 0 for
     the stacks' first commands), calls plan(starts) with the world's initial vehicle positions
     ({mav: (x, y, z)}) -> ({publisher: message}, end_time [s sim], result), publishes every
-    message before the world's first step and runs until end_time. Returns (result, real-time
-    factor), None on ROS shutdown."""
+    message and runs until end_time. A plan that does not need the initial state
+    (from_initial_state False: plan(None)) is published before the world is loaded, so it is
+    there before the first step whatever the machine's load; the world's initial state is then
+    only checked (every vehicle in it). Returns (result, real-time factor), None on ROS
+    shutdown."""
     for mav in mavs:
         wait_for_vehicle_stack(mav, stack_inputs, publishers=publishers.get(mav, ()))
-    with loaded_world(tag, wait_for_clock=False) as world:
-        starts = start_positions(mavs, world_process=world)
-        messages, end_time, result = plan(starts)
-        for publisher, message in messages.items():
+    early = None
+    if not from_initial_state:
+        early = plan(None)
+        for publisher, message in early[0].items():
             publisher.publish(message)
-        clock = WallClock()
-        if not run_until(end_time, world, tag):
-            return None
-        return result, clock.real_time_factor()
+    refusal = _WorldRefusal()  # subscribed before the world exists: no report is missed
+    try:
+        with loaded_world(tag, wait_for_clock=False) as world:
+            starts = start_positions(mavs, world_process=world, refusal=refusal)
+            if early is None:
+                messages, end_time, result = plan(starts)
+                for publisher, message in messages.items():
+                    publisher.publish(message)
+            else:
+                _, end_time, result = early
+            clock = WallClock()
+            if not run_until(end_time, world, tag):
+                return None
+            return result, clock.real_time_factor()
+    finally:
+        refusal.close()
 
 
 def run_until(end_time, world, tag, on_tick=None, log_period=10.0, pace=None):
