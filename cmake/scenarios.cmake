@@ -2,8 +2,9 @@
 # stacks, scripts/scenario_<name>.py drives and measures it (package pfc_scenario, installed by
 # catkin_python_setup() from setup.py), test/sim_<name>.test judges its metrics.json with
 # test/scenarios/check_scenario.py (thresholds in the .test file).
-set(PFC_SCENARIO_NAMES force_accuracy hover landing leash transport wall_collision)
-set(PFC_SCENARIO_PROGRAMS test/scenarios/check_scenario.py)
+set(PFC_SCENARIO_NAMES force_accuracy hover landing leash transport transport_n wall_collision)
+# run_transport_n.py: one ROS master per vehicle and one for the world (sim_transport_n).
+set(PFC_SCENARIO_PROGRAMS test/scenarios/check_scenario.py scripts/run_transport_n.py)
 foreach(scenario ${PFC_SCENARIO_NAMES})
   list(APPEND PFC_SCENARIO_PROGRAMS scripts/scenario_${scenario}.py)
 endforeach()
@@ -35,6 +36,10 @@ if(CATKIN_ENABLE_TESTING)
       set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_sim_${test}.test
         PROPERTIES RUN_SERIAL TRUE)
     endforeach()
+    # N + 1 ROS masters (world, four vehicles) beside rostest's own: alone as well.
+    add_rostest(test/sim_transport_n.test DEPENDENCIES ${PFC_SCENARIO_NODELETS} pfc_flight_recorder_nodelet)
+    set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_sim_transport_n.test
+      PROPERTIES RUN_SERIAL TRUE)
     # Bit for bit: a short transport three times (seed 5, seed 5 on a loaded machine, seed 6).
     add_test(NAME pfc_determinism_transport
       COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/determinism/check_determinism.py

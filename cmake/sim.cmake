@@ -22,6 +22,7 @@ install(TARGETS pfc_sim
 pfc_add_gtest(test_sim
   SOURCES test/sim/test_autopilot.cpp test/sim/test_bad_input.cpp test/sim/test_cross_check.cpp
           test/sim/test_determinism.cpp test/sim/test_faults.cpp test/sim/test_imperfections.cpp test/sim/test_stand_ins.cpp
+          test/sim/test_transport_scene.cpp
           test/sim/test_world_physics.cpp
   LIBRARIES pfc_sim)
 

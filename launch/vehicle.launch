@@ -19,6 +19,8 @@
   <arg name="mpc_config" value="$(arg config_dir)/linear_mpc.yaml"/>
   <arg name="mpc_disturbance_source" default="" doc="expert comparison knob (sim_hover): none | observer | external_wrench; empty (every scenario): the YAML's"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
+  <arg name="allow_network" default="false" doc="the bridge accepts an LCM URL that leaves the host (docs/security.md, docs/multi_master.md)"/>
+  <arg name="publish_clock" default="false" doc="the bridge publishes /clock from the world's step time: a vehicle under its own ROS master on sim time (docs/multi_master.md)"/>
   <arg name="chain_lockstep" default="$(arg with_bridge)" doc="the command for odometry k comes from step k's estimator -> admittance -> MPC chain (docs/bridge.md Protocol); needs estimator and admittance"/>
   <arg name="wait_for_first_reference" default="false" doc="no command before the scenario's first input (the world waits at step 0): with the chain the admittance waits for its first desired pose/trajectory, without it the MPC for its first reference"/>
   <arg name="reference_timeout" default="1.5" doc="wall s a step waits for its reference before the counted fallback (below the world's 2 s lockstep timeout; a stall shorter than this does not change the flight)"/>
@@ -48,6 +50,8 @@
       <arg name="manager" value="$(arg manager)"/>
       <arg name="mav_name" value="$(arg mav_name)"/>
       <arg name="lcm_url" value="$(arg lcm_url)"/>
+      <arg name="publish_clock" value="$(arg publish_clock)"/>
+      <arg name="allow_network" value="$(arg allow_network)"/>
     </include>
     <include if="$(arg with_estimator)" file="$(find passive_force_control)/launch/include/force_estimator.launch.xml">
       <arg name="manager" value="$(arg manager)"/>

@@ -27,6 +27,7 @@
   <arg name="real_time_factor" default="0" doc="pacing target; 0 = as fast as lockstep allows (needs > 0 without lockstep)"/>
   <arg name="end_time" default="0" doc="s of sim time after which the world stops; 0 = never"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
+  <arg name="allow_network" default="false" doc="accept an LCM URL that leaves the host (vehicles on other machines, docs/multi_master.md)"/>
   <arg name="rviz" default="false"/>
   <arg name="rviz_config" default="$(find passive_force_control)/rviz/pfc.rviz"/>
   <arg name="manager" default="world_manager"/>
@@ -49,6 +50,7 @@
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="end_time" value="$(arg end_time)"/>
     <param name="lcm_url" value="$(arg lcm_url)"/>
+    <param name="allow_network" value="$(arg allow_network)"/>
     <param if="$(eval mismatch != '')" name="mismatch" type="double" value="$(arg mismatch)"/>
     <param if="$(eval mismatch_mass != '')" name="mismatch_mass" type="double" value="$(arg mismatch_mass)"/>
     <param if="$(eval mismatch_inertia != '')" name="mismatch_inertia" type="double" value="$(arg mismatch_inertia)"/>

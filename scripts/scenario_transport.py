@@ -14,74 +14,18 @@ import time
 
 import numpy as np
 import rospy
-import yaml
 
 from pfc_scenario import bag as bagtools
 from pfc_scenario import outputs
 from pfc_scenario import plots
 from pfc_scenario import stack
 from pfc_scenario import trajectory as ptraj
-from pfc_scenario.profile import WaypointProfile
+from pfc_scenario.transport_plan import Schedule, admittance_stiffness_z, load_config
 
 TAG = "transport"
 # What each vehicle manager subscribes once its stack is up (bridge, estimator, admittance, MPC).
 STACK_INPUTS = ("desired_trajectory", "rotor_speeds", "external_wrench", "reference",
                 "command/attitude_thrust")
-
-
-def load_config(path):
-    with open(path) as f:
-        root = yaml.safe_load(f)
-    if not isinstance(root, dict) or "transport" not in root:
-        raise ValueError("%s: missing 'transport' mapping" % path)
-    c = root["transport"]
-    for key in ("master", "slaves", "settle_time", "lift_altitude", "lift_speed",
-                "hold_after_lift", "path"):
-        if key not in c:
-            raise ValueError("%s: transport.%s missing" % (path, key))
-    for key in ("settle_time", "lift_altitude", "lift_speed", "hold_after_lift"):
-        v = float(c[key])
-        if not math.isfinite(v) or v <= 0.0:
-            raise ValueError("%s: transport.%s must be > 0, got %r" % (path, key, c[key]))
-    if not c["path"]:
-        raise ValueError("%s: transport.path must not be empty" % path)
-    return c
-
-
-def admittance_stiffness_z(path):
-    with open(path) as f:
-        adm = yaml.safe_load(f)["admittance"]
-    return float(adm["axes"]["z"]["stiffness"])
-
-
-class Schedule:
-    """The shared timeline and each vehicle's desired profile."""
-
-    def __init__(self, cfg, starts, t0):
-        master = cfg["master"]
-        settle = float(cfg["settle_time"])
-        alt = float(cfg["lift_altitude"])
-        lift_speed = float(cfg["lift_speed"])
-        hold = float(cfg["hold_after_lift"])
-        self.t0 = t0
-        self.profiles = {}
-        for name, start in starts.items():
-            lift_to = [start[0], start[1], alt]
-            segments = [{"to": list(start), "speed": 1.0, "hold": settle},
-                        {"to": lift_to, "speed": lift_speed, "hold": hold}]
-            if name == master:
-                for seg in cfg["path"]:
-                    off = [float(v) for v in seg["offset"]]
-                    segments.append({"to": [start[0] + off[0], start[1] + off[1], alt + off[2]],
-                                     "speed": float(seg.get("speed", 0.25)),
-                                     "hold": float(seg.get("hold", 0.0))})
-            self.profiles[name] = WaypointProfile(list(start) + [0.0], segments, start_time=t0)
-        self.lift_start = t0 + settle
-        self.lift_end = self.lift_start + (alt - starts[master][2]) / lift_speed
-        self.carry_window = (self.lift_end + 0.5 * hold, self.lift_end + hold)
-        self.path_start = self.lift_end + hold
-        # A slave's profile ends after its lift hold and then holds there until the master ends.
-        self.end = max(p.end_time for p in self.profiles.values())
 
 
 def start_positions(names, world="/mujoco_world", timeout=60.0):

@@ -1,15 +1,20 @@
-# Beyond the paper: 1 master + N-1 slaves around a flat disc (generated MJCF, see
-# passive_force_control::sim::transportSceneXml). Vehicles are firefly1..N, wires wire1..N.
+# The N-vehicle transport (issue 13, launch/sim_transport_n.launch): 1 master + N-1 slaves carry
+# a 2 m square plate of 1.5 kg (beyond twice a Firefly's rated 0.6 kg payload) on 1 m wires at
+# its corners (N = 4; other N: evenly around its edge). Generated MJCF, see
+# passive_force_control::sim::transportSceneXml and docs/sim.md. Vehicles are firefly1..N,
+# wires wire1..N; the launcher (scripts/run_transport_n.py) sets vehicle_count and payload_mass.
 world:
   transport_n:
     vehicle_count: 4
-    payload_radius: 0.8      # m, wires attach on the rim
-    payload_mass: 1.2        # kg
-    payload_thickness: 0.04  # m
+    shape: plate             # plate (payload_size) or disc (payload_radius)
+    payload_size: [2.0, 2.0] # m, x and y
+    payload_mass: 1.5        # kg
+    payload_thickness: 0.02  # m
     wire_length: 1.0         # m
-    vehicle_circle_radius: 0.8
-    payload_height: 0.02     # m, resting on the floor at t = 0
+    vehicle_offset: 0.0      # m, each vehicle starts right above its attachment
+    payload_height: 0.01     # m, resting on the floor at t = 0
     vehicle_height: 1.0      # m
+    min_thrust_margin: 0.3   # of the vehicles' total maximum thrust, free in a shared hover
   models_directory: ../../sim/models
   firefly_parameters: ../firefly.yaml
   seed: 1

@@ -7,6 +7,9 @@
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
   <arg name="vehicle_config" default="$(find passive_force_control)/config/firefly.yaml"/>
   <arg name="stale_timeout" default="0.05" doc="s without a state (sim time in simulation) -> stale"/>
+  <arg name="publish_clock" default="false" doc="publish /clock from the world's step time (a vehicle under its own ROS master with sim time)"/>
+  <arg name="clock_topic" default="/clock"/>
+  <arg name="allow_network" default="false" doc="accept an LCM URL that leaves the host (ttl >= 1: world and vehicle on different machines, docs/security.md)"/>
 
   <node pkg="nodelet" type="nodelet" name="hardware_bridge"
         args="load passive_force_control/HardwareBridge $(arg manager)" output="screen" required="true">
@@ -15,6 +18,9 @@
     <param name="vehicle_config" value="$(arg vehicle_config)"/>
     <param name="stale_timeout" value="$(arg stale_timeout)"/>
     <param name="stale_wall_timeout" value="1.0"/>
+    <param name="publish_clock" value="$(arg publish_clock)"/>
+    <param name="clock_topic" value="$(arg clock_topic)"/>
+    <param name="allow_network" value="$(arg allow_network)"/>
     <param name="max_tilt" value="0.6"/>
     <param name="max_yaw_rate" value="3.0"/>
   </node>

@@ -1,9 +1,12 @@
 // HardwareBridge: one vehicle's LCM hardware link (bridge::LcmVehicleLink) on ROS: <mav>/state ->
 // odometry, <mav>/rotor_speeds -> rotor_speeds, command/attitude_thrust -> <mav>/command (with
 // the latest state's step). LCM runs in its own thread, polled briefly to notice stale streams.
+// ~publish_clock: also /clock from each new state's stamp (the world's step time), for a vehicle
+// under its own ROS master with no world on it (docs/multi_master.md).
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <Eigen/Geometry>
@@ -55,6 +58,10 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
     frame_child_ = mav_ + "/base_link";
     odom_pub_ = nh.advertise<nav_msgs::Odometry>("odometry", 10);
     rotor_pub_ = nh.advertise<RotorSpeeds>("rotor_speeds", 10);
+    if (publish_clock_) {
+      // This vehicle's master has no world on it: its sim time is the world's step time.
+      clock_pub_ = nh.advertise<rosgraph_msgs::Clock>(clock_topic_, 10);
+    }
     command_sub_ = nh.subscribe("command/attitude_thrust", 10, &HardwareBridgeNodelet::onCommand,
                                 this, ros::TransportHints().tcpNoDelay());
     lcm_thread_.start([this] { lcmLoop(); });
@@ -81,6 +88,15 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
     link_config_.max_rotor_speed_reading =
         vehicle.max_rotor_speed * pnh.param("rotor_speed_margin", 1.2);
     link_config_.quaternion_tolerance = pnh.param("quaternion_tolerance", 1e-3);
+    publish_clock_ = pnh.param("publish_clock", false);
+    clock_topic_ = pnh.param<std::string>("clock_topic", "/clock");
+    if (publish_clock_ && !ros::Time::isSimTime()) {
+      throw ParameterError(pnh.resolveName("publish_clock"),
+                           "needs /use_sim_time: true (the clock it publishes is sim time)");
+    }
+    if (publish_clock_ && clock_topic_.empty()) {
+      throw ParameterError(pnh.resolveName("clock_topic"), "must name a topic");
+    }
     stale_timeout_ = pnh.param("stale_timeout", 0.05);
     stale_wall_timeout_ = pnh.param("stale_wall_timeout", 1.0);
     if (!std::isfinite(stale_timeout_) || stale_timeout_ <= 0.0) {
@@ -126,6 +142,13 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
                           Eigen::Vector3d(s.velocity[0], s.velocity[1], s.velocity[2]);
     state.angular_velocity_body =
         Eigen::Vector3d(s.angular_velocity[0], s.angular_velocity[1], s.angular_velocity[2]);
+    if (publish_clock_ && s.stamp > last_clock_) {  // before the odometry stamped with it
+      rosgraph_msgs::Clock clock;
+      clock.clock = ros::Time(s.stamp);
+      clock_pub_.publish(clock);
+      last_clock_ = s.stamp;
+      ++clock_published_;
+    }
     nav_msgs::OdometryPtr odom(new nav_msgs::Odometry);
     nodelet_support::toOdometryMsg(state, ros::Time(s.stamp), world_frame_, frame_child_,
                                    odom.get());
@@ -261,6 +284,7 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
     stat.add("lcm_errors", lcm_errors_.load());
     stat.add("odometry_published", odometry_published_.load());
     stat.add("rotor_speeds_published", rotor_speeds_published_.load());
+    stat.add("clock_published", clock_published_.load());
   }
 
   std::string mav_;
@@ -269,7 +293,9 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
   bridge::VehicleLinkConfig link_config_;
   double stale_timeout_ = 0.05, stale_wall_timeout_ = 1.0;
   std::unique_ptr<bridge::LcmVehicleLink> link_;
-  ros::Publisher odom_pub_, rotor_pub_;
+  bool publish_clock_ = false;
+  std::string clock_topic_ = "/clock";
+  ros::Publisher odom_pub_, rotor_pub_, clock_pub_;
   ros::Subscriber command_sub_;
   std::mutex mutex_;  // held by the diagnostics timer
   std::unique_ptr<nodelet_support::ComponentDiagnostics> diagnostics_;
@@ -277,11 +303,12 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
   // Written by the LCM thread.
   ros::Time last_state_ros_;
   double last_state_sent_ = 0.0;
+  double last_clock_ = -1.0;
   ros::WallTime last_state_wall_;
   std::atomic<bool> stale_{false};
   std::atomic<int> world_state_{pfc_lcm::world_status_t::RUNNING};
   std::atomic<uint64_t> stale_events_{0}, lcm_errors_{0}, command_stamp_mismatch_{0};
-  std::atomic<uint64_t> odometry_published_{0}, rotor_speeds_published_{0};
+  std::atomic<uint64_t> odometry_published_{0}, rotor_speeds_published_{0}, clock_published_{0};
   std::array<std::atomic<double>, kLinkProblemKinds> next_problem_log_{};  // wall s, per kind
   uint64_t faults_at_last_diag_ = 0;
   nodelet_support::WorkerThread lcm_thread_;  // last: joined before the rest goes

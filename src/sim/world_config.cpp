@@ -340,44 +340,92 @@ ActorConfig ActorConfig::fromYaml(const ParameterReader& r) {
   return a;
 }
 
+/// `transport_n`: the generated N-vehicle transport scene; vehicles default to firefly1..N. The
+/// lift check uses the vehicles' nominal mass and maximum thrust (firefly_parameters).
+static void readTransportScene(const ParameterReader& r, const std::string& base_directory,
+                        WorldConfig* c) {
+  const ParameterReader t = r.child("transport_n");
+  TransportSceneSpec& spec = c->transport_scene;
+  spec.vehicle_count = t.integer("vehicle_count");
+  const std::string shape = t.text("shape", "disc");
+  if (!payloadShapeFromString(shape, &spec.shape)) {
+    throw ParameterError(t.fullKey("shape"), "must be disc or plate, got '" + shape + "'");
+  }
+  spec.payload_radius = t.positive("payload_radius", spec.payload_radius);
+  if (t.has("payload_size")) {
+    const std::vector<double> size = t.numbers("payload_size", 2);
+    spec.payload_length = size[0];
+    spec.payload_width = size[1];
+  }
+  spec.payload_mass = t.positive("payload_mass", spec.payload_mass);
+  spec.payload_thickness = t.positive("payload_thickness", spec.payload_thickness);
+  spec.wire_length = t.positive("wire_length", spec.wire_length);
+  spec.vehicle_offset = t.nonNegative("vehicle_offset", spec.vehicle_offset);
+  spec.payload_height = t.number("payload_height", spec.payload_height);
+  spec.vehicle_height = t.number("vehicle_height", spec.vehicle_height);
+  spec.min_thrust_margin = t.inRange("min_thrust_margin", 0.0, 0.99, spec.min_thrust_margin);
+  if (t.has("attachments")) {
+    const YAML::Node list = t.node()["attachments"];
+    if (!list.IsSequence()) {
+      throw ParameterError(t.fullKey("attachments"), "must be a list of [x, y] points");
+    }
+    for (std::size_t i = 0; i < list.size(); ++i) {
+      const YAML::Node p = list[i];
+      double x = NAN, y = NAN;
+      try {
+        if (p.IsSequence() && p.size() == 2) {
+          x = p[0].as<double>();
+          y = p[1].as<double>();
+        }
+      } catch (const YAML::Exception&) {
+      }
+      if (!std::isfinite(x) || !std::isfinite(y)) {
+        throw ParameterError(t.fullKey("attachments"),
+                             "point " + std::to_string(i + 1) + " must be [x, y] in m");
+      }
+      spec.attachments.emplace_back(x, y);
+    }
+  }
+  const model::FireflyParameters vehicle =
+      model::FireflyParameters::fromYamlFile(c->firefly_parameters_file);
+  spec.vehicle_mass = vehicle.totalMass();
+  spec.vehicle_max_thrust = vehicle.maxThrust();
+  spec.gravity = vehicle.gravity;
+  try {
+    transportSceneXml(spec, "");  // validates the spec
+  } catch (const std::invalid_argument& e) {
+    // Name the key the refusal is about.
+    const std::string what = e.what();
+    const char* key = what.find("attachment") != std::string::npos ? "attachments"
+                      : what.find("cannot lift") != std::string::npos ? "payload_mass"
+                                                                       : "vehicle_count";
+    throw ParameterError(t.fullKey(key), what);
+  }
+  if (r.has("scene")) {
+    throw ParameterError(r.fullKey("scene"), "give either scene or transport_n, not both");
+  }
+  c->generate_transport_scene = true;
+  c->models_directory = resolvePath(r.text("models_directory"), base_directory);
+  c->scene_file = "(generated transport_n)";
+  if (!r.has("vehicles")) {
+    for (int i = 1; i <= spec.vehicle_count; ++i) {
+      VehicleConfig v;
+      v.name = "firefly" + std::to_string(i);
+      c->vehicles.push_back(v);
+    }
+  }
+  if (!r.has("payload_body")) c->payload_body = "payload";
+}
+
 WorldConfig WorldConfig::fromYaml(const ParameterReader& root, const std::string& base_directory) {
   const ParameterReader r = root.has("world") ? root.child("world") : root;
   WorldConfig c;
+  c.firefly_parameters_file = resolvePath(r.text("firefly_parameters"), base_directory);
   if (r.has("transport_n")) {
-    // Generated N-vehicle transport scene; vehicles default to firefly1..N.
-    const ParameterReader t = r.child("transport_n");
-    TransportSceneSpec& spec = c.transport_scene;
-    spec.vehicle_count = t.integer("vehicle_count");
-    spec.payload_radius = t.positive("payload_radius", spec.payload_radius);
-    spec.payload_mass = t.positive("payload_mass", spec.payload_mass);
-    spec.payload_thickness = t.positive("payload_thickness", spec.payload_thickness);
-    spec.wire_length = t.positive("wire_length", spec.wire_length);
-    spec.vehicle_circle_radius = t.nonNegative("vehicle_circle_radius", spec.vehicle_circle_radius);
-    spec.payload_height = t.number("payload_height", spec.payload_height);
-    spec.vehicle_height = t.number("vehicle_height", spec.vehicle_height);
-    try {
-      transportSceneXml(spec, "");  // validates the spec
-    } catch (const std::invalid_argument& e) {
-      throw ParameterError(t.fullKey("vehicle_count"), e.what());
-    }
-    if (r.has("scene")) {
-      throw ParameterError(r.fullKey("scene"), "give either scene or transport_n, not both");
-    }
-    c.generate_transport_scene = true;
-    c.models_directory = resolvePath(r.text("models_directory"), base_directory);
-    c.scene_file = "(generated transport_n)";
-    if (!r.has("vehicles")) {
-      for (int i = 1; i <= spec.vehicle_count; ++i) {
-        VehicleConfig v;
-        v.name = "firefly" + std::to_string(i);
-        c.vehicles.push_back(v);
-      }
-    }
-    if (!r.has("payload_body")) c.payload_body = "payload";
+    readTransportScene(r, base_directory, &c);
   } else {
     c.scene_file = resolvePath(r.text("scene"), base_directory);
   }
-  c.firefly_parameters_file = resolvePath(r.text("firefly_parameters"), base_directory);
   const int seed = r.integer("seed", 1);
   require(seed >= 0, r.fullKey("seed"), "must be >= 0");
   c.seed = static_cast<std::uint64_t>(seed);

@@ -74,6 +74,8 @@ class WorldBridgeFlight {
     clock_sub_ = nh.subscribe("/clock", 100, &WorldBridgeFlight::onClock, this, hints);
     sensor_sub_ = nh.subscribe("/ground_truth/firefly1/force_sensor", 100,
                                &WorldBridgeFlight::onForceSensor, this, hints);
+    bridge_clock_sub_ = nh.subscribe("/firefly1/bridge_clock", 1000,
+                                     &WorldBridgeFlight::onBridgeClock, this, hints);
   }
 
   /// The world waits (lockstep) for the first answer: hold it back until every subscription
@@ -81,7 +83,8 @@ class WorldBridgeFlight {
   bool connected() const {
     return command_pub_.getNumSubscribers() > 0 && rotor_sub_.getNumPublishers() > 0 &&
            truth_sub_.getNumPublishers() > 0 && wrench_sub_.getNumPublishers() > 0 &&
-           clock_sub_.getNumPublishers() > 0 && sensor_sub_.getNumPublishers() > 0;
+           clock_sub_.getNumPublishers() > 0 && sensor_sub_.getNumPublishers() > 0 &&
+           bridge_clock_sub_.getNumPublishers() > 0;
   }
 
   void onOdometry(const nav_msgs::Odometry::ConstPtr& m) {
@@ -145,6 +148,12 @@ class WorldBridgeFlight {
     clock_latest_ = std::max(clock_latest_, m->clock.toSec());
   }
 
+  // The bridge's ~publish_clock (on its own topic here: the world owns /clock).
+  void onBridgeClock(const rosgraph_msgs::Clock::ConstPtr& m) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    bridge_clock_.push_back(m->clock.toSec());
+  }
+
   double latestOdometry() {
     std::lock_guard<std::mutex> lock(mutex_);
     return odometry_.empty() ? -1.0 : odometry_.rbegin()->first;
@@ -153,6 +162,8 @@ class WorldBridgeFlight {
   HoverTestController controller_;
   ros::Publisher command_pub_;
   ros::Subscriber odom_sub_, rotor_sub_, truth_sub_, wrench_sub_, clock_sub_, sensor_sub_;
+  ros::Subscriber bridge_clock_sub_;
+  std::vector<double> bridge_clock_;
   std::vector<double> sensor_stamps_;
   double sensor_max_ = 0.0;
   bool sensor_frames_ok_ = true;
@@ -232,6 +243,23 @@ TEST(WorldBridge, StreamsAt100HzAndCommandsRoundTrip) {
   EXPECT_EQ(flight.child_frame_id_, "firefly1/base_link");
   EXPECT_TRUE(have_tf) << "no tf world -> firefly1/base_link";
   EXPECT_GE(flight.clock_latest_, kEnd - 0.1);
+
+  // ~publish_clock: one clock per new state, strictly increasing, at each odometry's stamp (what
+  // a vehicle master without the world runs on).
+  ASSERT_FALSE(flight.bridge_clock_.empty()) << "the bridge published no clock";
+  for (std::size_t i = 1; i < flight.bridge_clock_.size(); ++i) {
+    ASSERT_GT(flight.bridge_clock_[i], flight.bridge_clock_[i - 1]) << "clock not increasing at " << i;
+  }
+  int odometry_without_clock = 0;
+  for (const auto& kv : flight.odometry_) {
+    if (kv.first < flight.bridge_clock_.front()) continue;  // before this test had connected
+    odometry_without_clock += std::binary_search(flight.bridge_clock_.begin(),
+                                                 flight.bridge_clock_.end(), kv.first)
+                                  ? 0
+                                  : 1;
+  }
+  EXPECT_EQ(odometry_without_clock, 0);
+  EXPECT_GE(flight.bridge_clock_.back(), kEnd);
 
   // 100 Hz on sim time: every control step's odometry and rotor speeds arrive.
   std::vector<double> odom_stamps;

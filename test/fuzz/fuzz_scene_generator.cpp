@@ -28,7 +28,10 @@ extern "C" int LLVMFuzzerTestOneInput(const uint8_t* data, std::size_t size) {
   spec.payload_mass = in.ConsumeFloatingPoint<double>();
   spec.payload_thickness = in.ConsumeFloatingPoint<double>();
   spec.wire_length = in.ConsumeFloatingPoint<double>();
-  spec.vehicle_circle_radius = in.ConsumeFloatingPoint<double>();
+  spec.vehicle_offset = in.ConsumeFloatingPoint<double>();
+  spec.shape = in.ConsumeBool() ? sim::PayloadShape::kPlate : sim::PayloadShape::kDisc;
+  spec.payload_length = in.ConsumeFloatingPoint<double>();
+  spec.payload_width = in.ConsumeFloatingPoint<double>();
   spec.payload_height = in.ConsumeFloatingPoint<double>();
   spec.vehicle_height = in.ConsumeFloatingPoint<double>();
   try {

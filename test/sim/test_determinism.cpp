@@ -175,8 +175,8 @@ TEST(SceneGenerator, TransportNLoadsAndHovers) {
   }
   spec.vehicle_count = 0;
   EXPECT_THROW(transportSceneXml(spec, "."), std::invalid_argument);
-  spec.vehicle_count = 8;
-  spec.vehicle_circle_radius = 0.5;  // guards would overlap
+  spec.vehicle_count = 6;
+  spec.payload_radius = 0.6;  // 0.6 m apart on the rim: guards would overlap
   EXPECT_THROW(transportSceneXml(spec, "."), std::invalid_argument);
 }
 
@@ -186,7 +186,7 @@ TEST(SceneGenerator, TransportNFromYaml) {
   EXPECT_EQ(world.vehicleNames().back(), "firefly4");
   EXPECT_TRUE(world.groundTruth().payload.present);
   EXPECT_EQ(world.groundTruth().wires.size(), 4u);
-  EXPECT_NEAR(world.groundTruth().payload.position.z(), 0.02, 1e-3);
+  EXPECT_NEAR(world.groundTruth().payload.position.z(), 0.01, 1e-3);
 
   const std::string path = ::testing::TempDir() + "/transport_bad.yaml";
   std::ofstream(path) << "world:\n  transport_n: {vehicle_count: 0}\n  models_directory: "

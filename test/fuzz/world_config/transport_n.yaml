@@ -7,7 +7,6 @@ world:
     payload_mass: 1.2        # kg
     payload_thickness: 0.04  # m
     wire_length: 1.0         # m
-    vehicle_circle_radius: 0.8
     payload_height: 0.02     # m, resting on the floor at t = 0
     vehicle_height: 1.0      # m
   models_directory: ../../sim/models

@@ -1,0 +1,86 @@
+"""scripts/run_transport_n.py without ROS: the isolation rule, argument refusals, the scene it
+writes for N and the payload."""
+import os
+import tempfile
+import unittest
+
+import yaml
+
+import run_transport_n as launcher
+
+ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+class FakeMaster:
+    def __init__(self, name, nodes=(), topics=(), services=()):
+        self.name = name
+        self._graph = (set(nodes), set(topics), set(services))
+
+    def graph(self):
+        return self._graph
+
+
+def vehicle(name, extra_topics=(), extra_nodes=()):
+    return FakeMaster(name, nodes=["/rosout", "/%s/%s_manager" % (name, name)] + list(extra_nodes),
+                      topics=["/clock", "/rosout", "/%s/odometry" % name] + list(extra_topics),
+                      services=["/%s/flight_recorder/close" % name])
+
+
+class Isolation(unittest.TestCase):
+    def test_isolated_masters_pass(self):
+        world = FakeMaster("world", nodes=["/mujoco_world"],
+                           topics=["/clock", "/ground_truth/firefly1/odometry",
+                                   "/ground_truth/firefly2/odometry"])
+        self.assertEqual(launcher.isolation_violations(
+            world, [vehicle("firefly1"), vehicle("firefly2"), vehicle("firefly3")]), [])
+
+    def test_another_vehicles_topic_node_or_the_world_is_a_violation(self):
+        world = FakeMaster("world")
+        v = launcher.isolation_violations(world, [
+            vehicle("firefly1", extra_topics=["/firefly2/desired_trajectory"]),
+            vehicle("firefly2", extra_nodes=["/firefly3/transport_n_participant"]),
+            vehicle("firefly3", extra_topics=["/ground_truth/payload/pose"])])
+        self.assertEqual(v, ["firefly1 master knows topic /firefly2/desired_trajectory",
+                             "firefly2 master knows node /firefly3/transport_n_participant",
+                             "firefly3 master knows topic /ground_truth/payload/pose"])
+
+    def test_a_vehicle_name_that_only_shares_a_prefix_is_not_another_vehicle(self):
+        self.assertEqual(launcher.isolation_violations(
+            FakeMaster("world"), [vehicle("firefly1", extra_topics=["/firefly12_tools/x"]),
+                                  vehicle("firefly2")]), [])
+
+    def test_the_world_master_must_not_know_a_vehicle_namespace(self):
+        world = FakeMaster("world", topics=["/firefly2/odometry", "/ground_truth/firefly2/odometry"])
+        self.assertEqual(launcher.isolation_violations(world, [vehicle("firefly1"),
+                                                               vehicle("firefly2")]),
+                         ["world master knows topic /firefly2/odometry"])
+
+
+class Arguments(unittest.TestCase):
+    def test_n_outside_the_range_and_a_bad_payload_are_refused(self):
+        for n in ("2", "7", "0"):
+            self.assertEqual(launcher.main(["--n", n]), 2, n)
+        self.assertEqual(launcher.main(["--payload", "-1"]), 2)
+        self.assertEqual(launcher.main(["--payload", "0"]), 2)
+
+    def test_roslaunch_arguments_are_ignored(self):
+        a = launcher.parse_args(["--n", "5", "__name:=x", "__log:=/tmp/y.log", "--mismatch", ""])
+        self.assertEqual(a.n, 5)
+        self.assertEqual(a.mismatch, "")
+        self.assertEqual(a.require_completed, "false")
+
+    def test_scene_gets_n_and_payload_with_absolute_paths(self):
+        with tempfile.TemporaryDirectory() as out:
+            a = launcher.parse_args(["--n", "6", "--payload", "2.5", "--out-dir", out])
+            path = launcher.write_scene(a, ROOT)
+            with open(path) as f:
+                w = yaml.safe_load(f)["world"]
+        self.assertEqual(w["transport_n"]["vehicle_count"], 6)
+        self.assertEqual(w["transport_n"]["payload_mass"], 2.5)
+        self.assertEqual(w["transport_n"]["shape"], "plate")
+        self.assertTrue(os.path.isabs(w["models_directory"]))
+        self.assertTrue(os.path.isfile(w["firefly_parameters"]))
+
+
+if __name__ == "__main__":
+    unittest.main()
