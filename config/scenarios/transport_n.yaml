@@ -9,11 +9,14 @@ transport_n:
   lift_altitude: 2.2        # m, every vehicle climbs to it (the plate leaves the floor)
   lift_speed: 0.25          # m/s
   hold_after_lift: 8.0      # s, steady carry: each slave's altitude loss is measured here
-  # The master's path (it starts at the +x+y corner): along -x, a turn to +y with a climb, -x again.
+  # The master's path (it starts at the +x+y corner, its neighbours lie along -x and -y):
+  # towing outward along the diagonal, a turn to +y with a climb, a turn to +x. Every leg points
+  # away from the neighbours: a slave follows only through the force, behind the master, and a
+  # master flying towards one would close on it (min_separation below measures it).
   path:
-    - {offset: [-1.2, 0.0, 0.0], speed: 0.2, hold: 3.0}
-    - {offset: [-1.2, 1.0, 0.2], speed: 0.2, hold: 3.0}
-    - {offset: [-2.2, 1.0, 0.2], speed: 0.2, hold: 6.0}
+    - {offset: [0.8, 0.8, 0.0], speed: 0.2, hold: 3.0}
+    - {offset: [0.8, 1.8, 0.2], speed: 0.2, hold: 3.0}
+    - {offset: [1.8, 1.8, 0.2], speed: 0.2, hold: 6.0}
   analysis:
     goal_tolerance: 0.4      # m, final horizontal distance of the plate point the master holds from the master's goal
     min_payload_height: 0.3  # m, lowest point of the plate's centre while carried
