@@ -282,8 +282,12 @@ def analyse(cfg, names, bags, out_dir, k_z):
     completed = (m["payload_goal_error_m"] <= float(a.get("goal_tolerance", 0.4)) and
                  m["payload_min_height_carry_m"] >= float(a.get("min_payload_height", 0.3)) and
                  m["max_tilt_deg"] <= float(a.get("max_tilt_deg", 35.0)) and
-                 m["payload_tilt_max_deg"] <= float(a.get("max_payload_tilt_deg", 20.0)) and
                  not collided and not m["vehicle_collision"])
+    # Judged beside completion (the rostest bounds it): the plate's tilt follows from the load
+    # split and k_z (a slave sags by F_z / k_z) and from the master's climb, which the slaves
+    # follow only as far as it shifts load onto them.
+    m["payload_tilt_ok"] = 1.0 if m["payload_tilt_max_deg"] <= float(
+        a.get("max_payload_tilt_deg", 20.0)) else 0.0
     m["completed"] = 1.0 if completed else 0.0
     m["duration_s"] = float(schedule.end)
 

@@ -343,7 +343,7 @@ ActorConfig ActorConfig::fromYaml(const ParameterReader& r) {
 /// `transport_n`: the generated N-vehicle transport scene; vehicles default to firefly1..N. The
 /// lift check uses the vehicles' nominal mass and maximum thrust (firefly_parameters).
 static void readTransportScene(const ParameterReader& r, const std::string& base_directory,
-                        WorldConfig* c) {
+                               WorldConfig* c) {
   const ParameterReader t = r.child("transport_n");
   TransportSceneSpec& spec = c->transport_scene;
   spec.vehicle_count = t.integer("vehicle_count");
@@ -396,9 +396,9 @@ static void readTransportScene(const ParameterReader& r, const std::string& base
   } catch (const std::invalid_argument& e) {
     // Name the key the refusal is about.
     const std::string what = e.what();
-    const char* key = what.find("attachment") != std::string::npos ? "attachments"
+    const char* key = what.find("attachment") != std::string::npos    ? "attachments"
                       : what.find("cannot lift") != std::string::npos ? "payload_mass"
-                                                                       : "vehicle_count";
+                                                                      : "vehicle_count";
     throw ParameterError(t.fullKey(key), what);
   }
   if (r.has("scene")) {

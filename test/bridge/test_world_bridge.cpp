@@ -248,15 +248,15 @@ TEST(WorldBridge, StreamsAt100HzAndCommandsRoundTrip) {
   // a vehicle master without the world runs on).
   ASSERT_FALSE(flight.bridge_clock_.empty()) << "the bridge published no clock";
   for (std::size_t i = 1; i < flight.bridge_clock_.size(); ++i) {
-    ASSERT_GT(flight.bridge_clock_[i], flight.bridge_clock_[i - 1]) << "clock not increasing at " << i;
+    ASSERT_GT(flight.bridge_clock_[i], flight.bridge_clock_[i - 1])
+        << "clock not increasing at " << i;
   }
   int odometry_without_clock = 0;
   for (const auto& kv : flight.odometry_) {
     if (kv.first < flight.bridge_clock_.front()) continue;  // before this test had connected
-    odometry_without_clock += std::binary_search(flight.bridge_clock_.begin(),
-                                                 flight.bridge_clock_.end(), kv.first)
-                                  ? 0
-                                  : 1;
+    odometry_without_clock +=
+        std::binary_search(flight.bridge_clock_.begin(), flight.bridge_clock_.end(), kv.first) ? 0
+                                                                                               : 1;
   }
   EXPECT_EQ(odometry_without_clock, 0);
   EXPECT_GE(flight.bridge_clock_.back(), kEnd);

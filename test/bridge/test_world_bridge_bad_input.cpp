@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "../support/refusal_watch.h"
 #include "passive_force_control/AttitudeThrust.h"
 #include "passive_force_control/bridge/lcm_vehicle_link.h"
 #include "passive_force_control/bridge/lcm_world_server.h"
@@ -251,6 +252,23 @@ class SilentVehicle : public bridge::VehicleLinkListener {
   std::string stopped_detail;
   int64_t stopped_step = -1;
 };
+
+// ~publish_clock publishes sim time: on a master without /use_sim_time it is a misconfiguration.
+TEST(BridgeBadInput, PublishClockWithoutSimTimeIsRefused) {
+  ros::NodeHandle nh;
+  passive_force_control::test::RefusalWatch watch(nh, "LCM hardware link clockless");
+  const auto report = watch.waitForReport(30.0);
+  ASSERT_TRUE(report.seen) << "no diagnostics from the clockless bridge";
+  EXPECT_EQ(report.level, diagnostic_msgs::DiagnosticStatus::ERROR);
+  EXPECT_NE(report.error.find("publish_clock"), std::string::npos) << report.error;
+  EXPECT_NE(report.error.find("/use_sim_time"), std::string::npos) << report.error;
+  // Refused: nothing advertised (the /clock here is the silent world's).
+  ros::master::V_TopicInfo topics;
+  ASSERT_TRUE(ros::master::getTopics(topics));
+  for (const auto& t : topics) {
+    EXPECT_NE(t.name, "/clockless/odometry");
+  }
+}
 
 TEST(WorldBadInput, LockstepTimeoutStopsTheWorldLoudly) {
   ros::NodeHandle pnh("~");

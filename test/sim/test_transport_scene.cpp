@@ -145,8 +145,8 @@ TEST(TransportScene, YamlRefusalsNameTheirKey) {
   const std::string heavy = refused_key("{vehicle_count: 3, shape: plate, payload_mass: 9.0}");
   EXPECT_NE(heavy.find("world.transport_n.payload_mass"), std::string::npos) << heavy;
   EXPECT_NE(heavy.find("thrust margin"), std::string::npos) << heavy;
-  const std::string outside = refused_key(
-      "{vehicle_count: 3, shape: plate, attachments: [[1, 1], [-1, 0], [0, -1.5]]}");
+  const std::string outside =
+      refused_key("{vehicle_count: 3, shape: plate, attachments: [[1, 1], [-1, 0], [0, -1.5]]}");
   EXPECT_NE(outside.find("world.transport_n.attachments"), std::string::npos) << outside;
   EXPECT_NE(refused_key("{vehicle_count: 3, shape: plate, attachments: [[1, 1], [-1], [0, 0]]}")
                 .find("point 2 must be [x, y]"),

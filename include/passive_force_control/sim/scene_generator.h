@@ -19,23 +19,23 @@ enum class PayloadShape { kDisc, kPlate };
 struct TransportSceneSpec {
   int vehicle_count = 4;
   PayloadShape shape = PayloadShape::kDisc;
-  double payload_radius = 0.8;         // m, disc radius
-  double payload_length = 2.0;         // m, plate extent along x
-  double payload_width = 2.0;          // m, plate extent along y
-  double payload_mass = 0.9;           // kg
-  double payload_thickness = 0.04;     // m
-  double wire_length = 1.0;            // m
+  double payload_radius = 0.8;      // m, disc radius
+  double payload_length = 2.0;      // m, plate extent along x
+  double payload_width = 2.0;       // m, plate extent along y
+  double payload_mass = 0.9;        // kg
+  double payload_thickness = 0.04;  // m
+  double wire_length = 1.0;         // m
   /// Attachment points (x, y) in the payload frame, one per vehicle, on or inside the object's
   /// outline. Empty: the default, the outline point at azimuth a_i = a_0 + 2 pi i / N for vehicle
   /// i (disc: a_0 = 0, on the rim; plate: a_0 = 45 deg, so 4 vehicles take the corners).
   std::vector<Eigen::Vector2d> attachments;
-  double vehicle_offset = 0.0;         // m, horizontal start of a vehicle outward of its attachment
-  double payload_height = 0.02;        // m, z of the payload's centre at t = 0 (on the floor)
-  double vehicle_height = 1.0;         // m, z of the vehicles at t = 0
+  double vehicle_offset = 0.0;   // m, horizontal start of a vehicle outward of its attachment
+  double payload_height = 0.02;  // m, z of the payload's centre at t = 0 (on the floor)
+  double vehicle_height = 1.0;   // m, z of the vehicles at t = 0
   // What the lift check assumes of one vehicle (the world fills them from firefly_parameters).
-  double vehicle_mass = 1.53;          // kg
-  double vehicle_max_thrust = 36.0;    // N, all rotors at full speed
-  double gravity = 9.81;               // m/s^2
+  double vehicle_mass = 1.53;        // kg
+  double vehicle_max_thrust = 36.0;  // N, all rotors at full speed
+  double gravity = 9.81;             // m/s^2
   /// Fraction of the vehicles' total maximum thrust that must stay free in a shared hover
   /// (control authority to climb, turn and reject gusts).
   double min_thrust_margin = 0.3;
