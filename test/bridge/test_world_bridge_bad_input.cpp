@@ -254,7 +254,7 @@ class SilentVehicle : public bridge::VehicleLinkListener {
 };
 
 // ~publish_clock publishes sim time: on a master without /use_sim_time it is a misconfiguration.
-TEST(BridgeBadInput, PublishClockWithoutSimTimeIsRefused) {
+TEST(BridgeClockBadInput, PublishClockWithoutSimTimeIsRefused) {
   ros::NodeHandle nh;
   passive_force_control::test::RefusalWatch watch(nh, "LCM hardware link clockless");
   const auto report = watch.waitForReport(30.0);
