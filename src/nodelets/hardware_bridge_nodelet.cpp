@@ -1,15 +1,15 @@
 // HardwareBridge: one vehicle's LCM hardware link (bridge::LcmVehicleLink) on ROS: <mav>/state ->
 // odometry, <mav>/rotor_speeds -> rotor_speeds, command/attitude_thrust -> <mav>/command (with
 // the latest state's step). LCM runs in its own thread, polled briefly to notice stale streams.
-// ~publish_clock: also /clock from each new state's stamp (the world's step time), for a vehicle
-// under its own ROS master with no world on it (docs/multi_master.md).
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
+#include <sensor_msgs/TimeReference.h>
 #include <pluginlib/class_list_macros.hpp>
 
 #include <Eigen/Geometry>
+#include <algorithm>
 #include <array>
 #include <atomic>
 #include <memory>
@@ -57,11 +57,8 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
     lock.unlock();
     frame_child_ = mav_ + "/base_link";
     odom_pub_ = nh.advertise<nav_msgs::Odometry>("odometry", 10);
+    receipt_pub_ = nh.advertise<sensor_msgs::TimeReference>("odometry_receipt", 10);
     rotor_pub_ = nh.advertise<RotorSpeeds>("rotor_speeds", 10);
-    if (publish_clock_) {
-      // This vehicle's master has no world on it: its sim time is the world's step time.
-      clock_pub_ = nh.advertise<rosgraph_msgs::Clock>(clock_topic_, 10);
-    }
     command_sub_ = nh.subscribe("command/attitude_thrust", 10, &HardwareBridgeNodelet::onCommand,
                                 this, ros::TransportHints().tcpNoDelay());
     lcm_thread_.start([this] { lcmLoop(); });
@@ -88,15 +85,6 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
     link_config_.max_rotor_speed_reading =
         vehicle.max_rotor_speed * pnh.param("rotor_speed_margin", 1.2);
     link_config_.quaternion_tolerance = pnh.param("quaternion_tolerance", 1e-3);
-    publish_clock_ = pnh.param("publish_clock", false);
-    clock_topic_ = pnh.param<std::string>("clock_topic", "/clock");
-    if (publish_clock_ && !ros::Time::isSimTime()) {
-      throw ParameterError(pnh.resolveName("publish_clock"),
-                           "needs /use_sim_time: true (the clock it publishes is sim time)");
-    }
-    if (publish_clock_ && clock_topic_.empty()) {
-      throw ParameterError(pnh.resolveName("clock_topic"), "must name a topic");
-    }
     stale_timeout_ = pnh.param("stale_timeout", 0.05);
     stale_wall_timeout_ = pnh.param("stale_wall_timeout", 1.0);
     if (!std::isfinite(stale_timeout_) || stale_timeout_ <= 0.0) {
@@ -106,6 +94,13 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
       throw ParameterError(pnh.resolveName("stale_wall_timeout"), "must be >= stale_timeout");
     }
     link_config_.validate();
+    publish_clock_ = pnh.param("publish_clock", false);
+    const std::string clock_topic = pnh.param<std::string>("clock_topic", "/clock");
+    if (publish_clock_ && (!ros::Time::isSimTime() || clock_topic.empty())) {
+      throw ParameterError(pnh.resolveName("publish_clock"),
+                           "needs /use_sim_time: true and a ~clock_topic (it publishes sim time)");
+    }
+    if (publish_clock_) clock_pub_ = pnh.advertise<rosgraph_msgs::Clock>(clock_topic, 10);
   }
 
   // --- LCM thread ------------------------------------------------------------------------------
@@ -144,16 +139,25 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
         Eigen::Vector3d(s.angular_velocity[0], s.angular_velocity[1], s.angular_velocity[2]);
     if (publish_clock_ && s.stamp > last_clock_) {  // before the odometry stamped with it
       rosgraph_msgs::Clock clock;
-      clock.clock = ros::Time(s.stamp);
+      clock.clock = ros::Time(last_clock_ = s.stamp);
       clock_pub_.publish(clock);
-      last_clock_ = s.stamp;
-      ++clock_published_;
     }
     nav_msgs::OdometryPtr odom(new nav_msgs::Odometry);
     nodelet_support::toOdometryMsg(state, ros::Time(s.stamp), world_frame_, frame_child_,
                                    odom.get());
     odom_pub_.publish(nav_msgs::OdometryConstPtr(odom));
     ++odometry_published_;
+    if (receipt_pub_.getNumSubscribers() > 0) publishReceipt(s);
+  }
+
+  /// When the odometry of stamp t reached the vehicle (the world time of its state packet):
+  /// what a judge needs to compare an estimate with a sensor at the time it was published.
+  void publishReceipt(const pfc_lcm::vehicle_state_t& s) {
+    sensor_msgs::TimeReferencePtr receipt(new sensor_msgs::TimeReference);
+    receipt->header.stamp = ros::Time(std::max(0.0, s.stamp));
+    receipt->time_ref = ros::Time(std::max(0.0, s.sent_time));
+    receipt->source = "world step";
+    receipt_pub_.publish(sensor_msgs::TimeReferenceConstPtr(receipt));
   }
 
   /// A re-sent state is not passed on, but the stream is alive.
@@ -241,9 +245,7 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
 
   void diagnose(diagnostic_updater::DiagnosticStatusWrapper& stat) {
     const bridge::VehicleLinkCounters c = link_->counters();
-    const uint64_t faults = c.state_malformed + c.state_invalid + c.rotor_speeds_malformed +
-                            c.rotor_speeds_invalid + c.state_gaps + c.rotor_speeds_gaps +
-                            c.commands_rejected + c.commands_clamped;
+    const uint64_t faults = c.faults();
     const bool new_faults = faults != faults_at_last_diag_;
     faults_at_last_diag_ = faults;
     if (!link_->hasState()) {
@@ -260,31 +262,12 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
     }
     stat.add("lcm_url", link_config_.url);
     stat.add("latest_step", link_->latestStep());
-    stat.add("states", c.states);
-    stat.add("states_resent", c.states_resent);
-    stat.add("state_resyncs", c.state_resyncs);
-    stat.add("state_malformed", c.state_malformed);
-    stat.add("state_invalid", c.state_invalid);
-    stat.add("state_sequence_gaps", c.state_gaps);
-    stat.add("state_missed", c.state_missed);
-    stat.add("state_out_of_order", c.state_out_of_order);
-    stat.add("rotor_speeds", c.rotor_speeds);
-    stat.add("rotor_speeds_malformed", c.rotor_speeds_malformed);
-    stat.add("rotor_speeds_invalid", c.rotor_speeds_invalid);
-    stat.add("rotor_speeds_sequence_gaps", c.rotor_speeds_gaps);
-    stat.add("rotor_speeds_missed", c.rotor_speeds_missed);
-    stat.add("rotor_speeds_out_of_order", c.rotor_speeds_out_of_order);
-    stat.add("world_status_malformed", c.world_status_malformed);
-    stat.add("commands_sent", c.commands_sent);
-    stat.add("commands_clamped", c.commands_clamped);
-    stat.add("commands_rejected", c.commands_rejected);
-    stat.add("commands_without_state", c.commands_without_state);
+    for (const auto& counter : bridge::namedCounters(c)) stat.add(counter.name, counter.value);
     stat.add("command_stamp_mismatch", command_stamp_mismatch_.load());
     stat.add("stale_events", stale_events_.load());
     stat.add("lcm_errors", lcm_errors_.load());
     stat.add("odometry_published", odometry_published_.load());
     stat.add("rotor_speeds_published", rotor_speeds_published_.load());
-    stat.add("clock_published", clock_published_.load());
   }
 
   std::string mav_;
@@ -294,21 +277,19 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
   double stale_timeout_ = 0.05, stale_wall_timeout_ = 1.0;
   std::unique_ptr<bridge::LcmVehicleLink> link_;
   bool publish_clock_ = false;
-  std::string clock_topic_ = "/clock";
-  ros::Publisher odom_pub_, rotor_pub_, clock_pub_;
+  ros::Publisher odom_pub_, rotor_pub_, receipt_pub_, clock_pub_;
   ros::Subscriber command_sub_;
   std::mutex mutex_;  // held by the diagnostics timer
   std::unique_ptr<nodelet_support::ComponentDiagnostics> diagnostics_;
 
   // Written by the LCM thread.
   ros::Time last_state_ros_;
-  double last_state_sent_ = 0.0;
-  double last_clock_ = -1.0;
+  double last_state_sent_ = 0.0, last_clock_ = -1.0;
   ros::WallTime last_state_wall_;
   std::atomic<bool> stale_{false};
   std::atomic<int> world_state_{pfc_lcm::world_status_t::RUNNING};
   std::atomic<uint64_t> stale_events_{0}, lcm_errors_{0}, command_stamp_mismatch_{0};
-  std::atomic<uint64_t> odometry_published_{0}, rotor_speeds_published_{0}, clock_published_{0};
+  std::atomic<uint64_t> odometry_published_{0}, rotor_speeds_published_{0};
   std::array<std::atomic<double>, kLinkProblemKinds> next_problem_log_{};  // wall s, per kind
   uint64_t faults_at_last_diag_ = 0;
   nodelet_support::WorkerThread lcm_thread_;  // last: joined before the rest goes

@@ -9,6 +9,7 @@
 #include <rosbag/exceptions.h>
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/Imu.h>
+#include <sensor_msgs/TimeReference.h>
 #include <std_msgs/Float64MultiArray.h>
 #include <trajectory_msgs/MultiDOFJointTrajectory.h>
 #include <visualization_msgs/Marker.h>
@@ -22,6 +23,7 @@
 #include <map>
 #include <type_traits>
 
+#include "passive_force_control/AdmittanceCoupling.h"
 #include "passive_force_control/AdmittanceStatus.h"
 #include "passive_force_control/AttitudeThrust.h"
 #include "passive_force_control/ForceEstimatorStatus.h"
@@ -97,12 +99,14 @@ const std::map<std::string, SubscribeFn>& registry() {
       entry<geometry_msgs::TwistStamped>(),
       entry<geometry_msgs::WrenchStamped>(),
       entry<sensor_msgs::Imu>(),
+      entry<sensor_msgs::TimeReference>(),
       entry<std_msgs::Float64MultiArray>(),
       entry<trajectory_msgs::MultiDOFJointTrajectory>(),
       entry<visualization_msgs::Marker>(),
       entry<visualization_msgs::MarkerArray>(),
       entry<diagnostic_msgs::DiagnosticArray>(),
       entry<rosgraph_msgs::Clock>(),
+      entry<AdmittanceCoupling>(),
       entry<AdmittanceStatus>(),
       entry<AttitudeThrust>(),
       entry<ForceEstimatorStatus>(),
