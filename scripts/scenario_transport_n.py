@@ -259,21 +259,29 @@ def analyse(cfg, names, bags, out_dir, k_z):
     separation = float(a.get("min_separation", 0.7))
     m["vehicle_collision"] = 1.0 if closest < separation else 0.0
 
-    w0, w1 = schedule.carry_window
-    win = (t_grid >= w0) & (t_grid <= w1)
+    # Altitude loss over the carry (the master's path, as in the two-vehicle transport) and the
+    # static hover after the lift (lift_hover_*): the slave's spring k_z holds e_z = F_z / k_z,
+    # predicted from the TRUE wire force; *_from_estimate: from the force the slave acts on (its
+    # FSM wrench, estimate - calibrated offset), i.e. the admittance law alone.
+    windows = {"": carry, "lift_hover_": (t_grid >= schedule.carry_window[0]) &
+               (t_grid <= schedule.carry_window[1])}
     collided = False
     worst_ratio_error = 0.0
     for s in slaves:
-        loss = float(np.nanmean(desired[s][win, 2] - truth[s][win, 2]))
-        # FSM wrench (estimate - calibrated offset) in z predicts the loss: -F_z / k_z.
-        predicted = float(np.nanmean(-status[s][win, 3]) / k_z)
-        m["slave_altitude_loss_m_" + s] = loss
-        m["predicted_altitude_loss_m_" + s] = predicted
-        rel = abs(loss - predicted) / max(abs(predicted), 1e-6)
-        m["altitude_loss_relative_error_" + s] = rel
-        worst_ratio_error = max(worst_ratio_error, rel)
+        for prefix, win in windows.items():
+            loss = float(np.nanmean(desired[s][win, 2] - truth[s][win, 2]))
+            predicted = float(np.nanmean(-gt_w[s][win, 2]) / k_z)
+            believed = float(np.nanmean(-status[s][win, 3]) / k_z)
+            m[prefix + "slave_altitude_loss_m_" + s] = loss
+            m[prefix + "predicted_altitude_loss_m_" + s] = predicted
+            m[prefix + "altitude_loss_relative_error_" + s] = abs(loss - predicted) / max(
+                abs(predicted), 1e-6)
+            m[prefix + "altitude_loss_relative_error_from_estimate_" + s] = abs(
+                loss - believed) / max(abs(believed), 1e-6)
+        worst_ratio_error = max(worst_ratio_error, m["altitude_loss_relative_error_" + s])
+        # The force the slave acts on against the truth over the carry.
         m["slave_force_rms_error_N_" + s] = float(np.sqrt(np.nanmean(
-            np.sum((est[s][win, :3] - gt_w[s][win, :3]) ** 2, axis=1))))
+            np.sum((status[s][carry, 1:4] - gt_w[s][carry, :3]) ** 2, axis=1))))
         engaged = np.round(status[s][:, 0])
         m["slave_engaged_fraction_" + s] = float(np.nanmean(engaged[carry] == 2))
         collided = collided or bool(np.any(engaged == 3))
