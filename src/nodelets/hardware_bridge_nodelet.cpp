@@ -4,6 +4,7 @@
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/TimeReference.h>
 #include <pluginlib/class_list_macros.hpp>
 
@@ -93,6 +94,13 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
       throw ParameterError(pnh.resolveName("stale_wall_timeout"), "must be >= stale_timeout");
     }
     link_config_.validate();
+    publish_clock_ = pnh.param("publish_clock", false);
+    const std::string clock_topic = pnh.param<std::string>("clock_topic", "/clock");
+    if (publish_clock_ && (!ros::Time::isSimTime() || clock_topic.empty())) {
+      throw ParameterError(pnh.resolveName("publish_clock"),
+                           "needs /use_sim_time: true and a ~clock_topic (it publishes sim time)");
+    }
+    if (publish_clock_) clock_pub_ = pnh.advertise<rosgraph_msgs::Clock>(clock_topic, 10);
   }
 
   // --- LCM thread ------------------------------------------------------------------------------
@@ -129,6 +137,11 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
                           Eigen::Vector3d(s.velocity[0], s.velocity[1], s.velocity[2]);
     state.angular_velocity_body =
         Eigen::Vector3d(s.angular_velocity[0], s.angular_velocity[1], s.angular_velocity[2]);
+    if (publish_clock_ && s.stamp > last_clock_) {  // before the odometry stamped with it
+      rosgraph_msgs::Clock clock;
+      clock.clock = ros::Time(last_clock_ = s.stamp);
+      clock_pub_.publish(clock);
+    }
     nav_msgs::OdometryPtr odom(new nav_msgs::Odometry);
     nodelet_support::toOdometryMsg(state, ros::Time(s.stamp), world_frame_, frame_child_,
                                    odom.get());
@@ -263,14 +276,15 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
   bridge::VehicleLinkConfig link_config_;
   double stale_timeout_ = 0.05, stale_wall_timeout_ = 1.0;
   std::unique_ptr<bridge::LcmVehicleLink> link_;
-  ros::Publisher odom_pub_, rotor_pub_, receipt_pub_;
+  bool publish_clock_ = false;
+  ros::Publisher odom_pub_, rotor_pub_, receipt_pub_, clock_pub_;
   ros::Subscriber command_sub_;
   std::mutex mutex_;  // held by the diagnostics timer
   std::unique_ptr<nodelet_support::ComponentDiagnostics> diagnostics_;
 
   // Written by the LCM thread.
   ros::Time last_state_ros_;
-  double last_state_sent_ = 0.0;
+  double last_state_sent_ = 0.0, last_clock_ = -1.0;
   ros::WallTime last_state_wall_;
   std::atomic<bool> stale_{false};
   std::atomic<int> world_state_{pfc_lcm::world_status_t::RUNNING};
