@@ -43,8 +43,9 @@
     </node>
     <!-- The nodelet loaders below only load their nodelet and keep its bond (steady-clock
          timers): without /clock they are not woken at every lockstep step (the nodelets run on
-         the manager's clock; none of them uses /clock itself). -->
-    <remap from="/clock" to="/clock_unused_by_nodelet_loaders"/>
+         the manager's clock; none of them uses /clock itself). Not with publish_clock: a
+         loader's remaps apply to its nodelet, and the bridge then publishes /clock itself. -->
+    <remap unless="$(arg publish_clock)" from="/clock" to="/clock_unused_by_nodelet_loaders"/>
     <include if="$(eval record_bag != '')" file="$(find passive_force_control)/launch/include/flight_recorder.launch.xml">
       <arg name="manager" value="$(arg manager)"/>
       <arg name="bag_file" value="$(arg record_bag)"/>
