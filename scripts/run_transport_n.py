@@ -32,6 +32,8 @@ import xmlrpc.client
 
 import yaml
 
+from pfc_scenario.outputs import write_json
+
 HERE = os.path.dirname(os.path.abspath(__file__))
 PKG = "passive_force_control"
 # The generated scene's range (sim::kMinTransportVehicles, kMaxTransportVehicles): refused
@@ -192,14 +194,6 @@ def isolation_violations(world, vehicles):
                    for n in names):
                 out.append("world master knows %s %s" % (kind, item))
     return out
-
-
-def write_json(path, data):
-    tmp = path + ".tmp"
-    with open(tmp, "w") as f:
-        json.dump(data, f, indent=2, sort_keys=True)
-        f.write("\n")
-    os.replace(tmp, path)
 
 
 def run(args):

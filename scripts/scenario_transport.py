@@ -84,11 +84,8 @@ def analyse(cfg, schedule, bag_path, out_dir, k_z):
     t_grid = np.arange(max(schedule.t0, data["/ground_truth/payload/pose"][0][0]), schedule.end,
                        0.02)
     P = bagtools.resample(*data["/ground_truth/payload/pose"], t_grid)
-    truth = {n: bagtools.resample(*data[topics[n].odometry], t_grid) for n in names}
+    truth, est, gt_w, status = bagtools.vehicle_series(data, topics, names, t_grid)
     desired = {n: np.array([schedule.profiles[n].sample(t)[:3] for t in t_grid]) for n in names}
-    est = {n: bagtools.resample(*data[topics[n].wrench], t_grid) for n in names}
-    gt_w = {n: bagtools.resample(*data[topics[n].true_wrench], t_grid) for n in names}
-    status = {n: bagtools.resample(*data[topics[n].status], t_grid) for n in names}
     t_ten, ten = data["/ground_truth/wire_tensions"]
     keep = (t_ten >= schedule.t0) & (t_ten <= schedule.end)
     t_ten, ten = t_ten[keep], ten[keep]

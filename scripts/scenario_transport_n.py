@@ -28,6 +28,7 @@ from nav_msgs.msg import Odometry
 from pfc_scenario import bag as bagtools
 from pfc_scenario import outputs
 from pfc_scenario import plots
+from pfc_scenario.outputs import write_json
 from pfc_scenario import stack
 from pfc_scenario import trajectory as ptraj
 from pfc_scenario import transport_plan as plan
@@ -64,14 +65,6 @@ def wait_for_file(path, what, timeout=WAIT_WALL, alive=None):
             alive()
         time.sleep(0.05)
     return True
-
-
-def write_json(path, data):
-    tmp = path + ".tmp"
-    with open(tmp, "w") as f:
-        json.dump(data, f, indent=2, sort_keys=True)
-        f.write("\n")
-    os.replace(tmp, path)
 
 
 # --- participant (vehicle master) ----------------------------------------------------------------
@@ -208,11 +201,8 @@ def analyse(cfg, names, bags, out_dir, k_z):
 
     t_grid = np.arange(max(0.0, data["/ground_truth/payload/pose"][0][0]), schedule.end, 0.02)
     P = bagtools.resample(*data["/ground_truth/payload/pose"], t_grid)
-    truth = {n: bagtools.resample(*data[topics[n].odometry], t_grid) for n in names}
+    truth, est, gt_w, status = bagtools.vehicle_series(data, topics, names, t_grid)
     desired = {n: np.array([schedule.profiles[n].sample(t)[:3] for t in t_grid]) for n in names}
-    est = {n: bagtools.resample(*data[topics[n].wrench], t_grid) for n in names}
-    gt_w = {n: bagtools.resample(*data[topics[n].true_wrench], t_grid) for n in names}
-    status = {n: bagtools.resample(*data[topics[n].status], t_grid) for n in names}
     t_ten, ten = data["/ground_truth/wire_tensions"]
     keep = (t_ten >= 0.0) & (t_ten <= schedule.end)
     t_ten, ten = t_ten[keep], np.atleast_2d(ten[keep])

@@ -155,6 +155,14 @@ def vehicle_extractors(topics, status):
             topics.wrench: wrench_force, topics.status: status, topics.reference: position_xyz}
 
 
+def vehicle_series(data, topics, names, t_grid):
+    """Each vehicle's standard recording (read_topics of vehicle_topics) resampled at t_grid:
+    dicts name -> array of true odometry, estimated wrench, true wrench, admittance status."""
+    def each(field):
+        return {n: resample(*data[getattr(topics[n], field)], t_grid) for n in names}
+    return each("odometry"), each("wrench"), each("true_wrench"), each("status")
+
+
 def read_topics(bag_path, extractors, until=None):
     """extractors: topic -> function(msg) -> list of floats. Returns topic -> (t, values) arrays,
     t from the message header stamp when it has one, else the bag receive time. bag_path may be

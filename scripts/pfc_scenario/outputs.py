@@ -35,10 +35,17 @@ def write_metrics(out_dir, metrics):
         flat[key] = value
     os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(out_dir, "metrics.json")
-    with open(path, "w") as f:
-        json.dump(flat, f, indent=2, sort_keys=True)
-        f.write("\n")
+    write_json(path, flat)
     return path
+
+
+def write_json(path, data):
+    """Writes `data` as sorted, indented JSON atomically (a reader never sees half a file)."""
+    tmp = path + ".tmp"
+    with open(tmp, "w") as f:
+        json.dump(data, f, indent=2, sort_keys=True)
+        f.write("\n")
+    os.replace(tmp, path)
 
 
 def write_and_log_metrics(tag, out_dir, metrics):
