@@ -5,8 +5,9 @@
 # The hover_wire scene's wire goes to a position-scripted hand, so through it the world can
 # prescribe a position but not a force; the 2 N pull is therefore the world's force actor
 # (kind: wind, no gusts) on the vehicle, and the wire is lengthened to stay slack.
-# The scenario driver (scripts/sim_hover_driver.py) reads the pull window and its period from
-# this file and starts its timeline at a cycle start (t = 0 mod period).
+# The scenario driver (scripts/scenario_hover.py) reads the pull window from this file and
+# plans its whole reference from t = 0 (the first cycle; the period only lets a longer run
+# repeat the pull).
 world:
   scene: ../../../sim/models/hover_wire.xml
   firefly_parameters: ../../firefly.yaml
