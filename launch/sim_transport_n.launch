@@ -1,4 +1,4 @@
-<!-- The N-vehicle transport (issue 13): 1 master + n-1 slaves (k_x = k_y = 0, k_z > 0, the
+<!-- The N-vehicle transport: 1 master + n-1 slaves (k_x = k_y = 0, k_z > 0, the
      two-vehicle transport's slave configuration) carry a 2 m square plate of 1.5 kg on 1 m
      wires at its corners/edge, with no communication. Each vehicle's stack runs under its own
      ROS master (as on separate onboard computers), the world under another: one roslaunch

@@ -1,5 +1,5 @@
 #!/usr/bin/env python3
-"""The N-vehicle transport (issue 13): one process per role, each on its own ROS master.
+"""The N-vehicle transport: one process per role, each on its own ROS master.
 
 ~mode participant (one per vehicle, on that vehicle's master): waits until its own stack is up
   and connected, marks ~ready_file, plans its desired profile from its first odometry (the

@@ -1,4 +1,4 @@
-# The N-vehicle transport (issue 13, launch/sim_transport_n.launch): firefly1 (master) flies the
+# The N-vehicle transport (launch/sim_transport_n.launch): firefly1 (master) flies the
 # path below as if alone; every other vehicle (slave, config/admittance.yaml +
 # admittance/slave.yaml: k_x = k_y = 0, k_z > 0, as in the two-vehicle transport) knows only the
 # shared lift schedule and follows through the plate. Each vehicle's scenario participant plans

@@ -1,4 +1,4 @@
-# The N-vehicle transport (issue 13, launch/sim_transport_n.launch): 1 master + N-1 slaves carry
+# The N-vehicle transport (launch/sim_transport_n.launch): 1 master + N-1 slaves carry
 # a 2 m square plate of 1.5 kg (beyond twice a Firefly's rated 0.6 kg payload) on 1 m wires at
 # its corners (N = 4; other N: evenly around its edge). Generated MJCF, see
 # passive_force_control::sim::transportSceneXml and docs/sim.md. Vehicles are firefly1..N,
