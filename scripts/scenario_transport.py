@@ -16,6 +16,7 @@ import rospy
 
 from pfc_scenario import bag as bagtools
 from pfc_scenario import outputs
+from pfc_scenario import payload
 from pfc_scenario import plots
 from pfc_scenario import stack
 from pfc_scenario import trajectory as ptraj
@@ -67,7 +68,7 @@ def analyse(cfg, schedule, bag_path, out_dir, k_z):
     slaves = list(cfg["slaves"])
     names = [master] + slaves
     topics = {n: bagtools.vehicle_topics(n) for n in names}
-    ex = {"/ground_truth/payload/pose": bagtools.position_xyz,
+    ex = {"/ground_truth/payload/pose": payload.pose_row,
           "/ground_truth/wire_tensions": lambda m: list(m.data)}
     for n in names:
         ex[topics[n].odometry] = lambda m: bagtools.position_xyz(m) + tilt_deg(m)
@@ -91,17 +92,25 @@ def analyse(cfg, schedule, bag_path, out_dir, k_z):
     t_ten, ten = t_ten[keep], ten[keep]
 
     metrics = {}
-    # The payload should follow the master's path (shifted by its initial offset from the master).
+    # How the tube follows the master: the point the master's wire holds against the master's
+    # desired path (the tube's yaw is free with k_x = k_y = 0, pfc_scenario/payload.py); the
+    # centre against the master's path shifted by their initial offset beside it
+    # (payload_centre_*), as in the N-vehicle transport.
     m_start = schedule.profiles[master].start[:2]
-    payload_offset = P[0, :2] - m_start
     carry = (t_grid >= schedule.path_start) & (t_grid <= schedule.end)
-    expected = desired[master][:, :2] + payload_offset
-    dev = np.linalg.norm(P[:, :2] - expected, axis=1)
+    held, rot = payload.held_point(P, m_start)
+    dev = np.linalg.norm(held[:, :2] - desired[master][:, :2], axis=1)
     metrics["payload_path_rms_m"] = float(np.sqrt(np.nanmean(dev[carry] ** 2)))
     metrics["payload_path_max_m"] = float(np.nanmax(dev[carry]))
-    goal = schedule.profiles[master].end[:2] + payload_offset
-    final = P[-1, :2]
-    metrics["payload_goal_error_m"] = float(np.linalg.norm(final - goal))
+    goal = schedule.profiles[master].end[:2]
+    metrics["payload_goal_error_m"] = float(np.linalg.norm(held[-1, :2] - goal))
+    payload_offset = P[0, :2] - m_start
+    dev_c = np.linalg.norm(P[:, :2] - (desired[master][:, :2] + payload_offset), axis=1)
+    metrics["payload_centre_path_rms_m"] = float(np.sqrt(np.nanmean(dev_c[carry] ** 2)))
+    metrics["payload_centre_path_max_m"] = float(np.nanmax(dev_c[carry]))
+    metrics["payload_centre_goal_error_m"] = float(
+        np.linalg.norm(P[-1, :2] - (goal + payload_offset)))
+    metrics["payload_yaw_change_deg"] = payload.yaw_change_deg(rot)
     metrics["payload_min_height_carry_m"] = float(np.nanmin(P[carry, 2]))
     metrics["max_wire_tension_N"] = float(np.max(ten)) if ten.size else 0.0
     metrics["max_tilt_deg"] = float(max(np.nanmax(truth[n][:, 3]) for n in names))

@@ -27,6 +27,7 @@ from nav_msgs.msg import Odometry
 
 from pfc_scenario import bag as bagtools
 from pfc_scenario import outputs
+from pfc_scenario import payload
 from pfc_scenario import plots
 from pfc_scenario.outputs import write_json
 from pfc_scenario import stack
@@ -155,19 +156,6 @@ def fly(cfg, names, out_dir, closed_files):
         return (s1 - s0) / max(w1 - w0, 1e-9), end
 
 
-def tilt_from_quaternion(q):
-    c = 1.0 - 2.0 * (q.x * q.x + q.y * q.y)  # world z . body z
-    return math.degrees(math.acos(max(-1.0, min(1.0, c))))
-
-
-def quaternion_matrix(q):
-    """Rotation matrix of a unit quaternion (w, x, y, z)."""
-    w, x, y, z = q
-    return np.array([[1 - 2 * (y * y + z * z), 2 * (x * y - w * z), 2 * (x * z + w * y)],
-                     [2 * (x * y + w * z), 1 - 2 * (x * x + z * z), 2 * (y * z - w * x)],
-                     [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
-
-
 def first_point(msg):
     t = msg.points[0].transforms[0].translation
     return [t.x, t.y, t.z]
@@ -177,14 +165,11 @@ def analyse(cfg, names, bags, out_dir, k_z):
     master = cfg["master"]
     slaves = [n for n in names if n != master]
     topics = {n: bagtools.vehicle_topics(n) for n in names}
-    ex = {"/ground_truth/payload/pose":
-          lambda m: bagtools.position_xyz(m) + [tilt_from_quaternion(m.pose.orientation)] +
-          [m.pose.orientation.w, m.pose.orientation.x, m.pose.orientation.y,
-           m.pose.orientation.z],
+    ex = {"/ground_truth/payload/pose": payload.pose_row,
           "/ground_truth/wire_tensions": lambda m: list(m.data)}
     for n in names:
         ex[topics[n].odometry] = lambda m: (bagtools.position_xyz(m) +
-                                            [tilt_from_quaternion(m.pose.pose.orientation)])
+                                            [payload.tilt_from_quaternion(m.pose.pose.orientation)])
         ex[topics[n].wrench] = bagtools.wrench_force
         ex[topics[n].true_wrench] = bagtools.wrench_force
         ex[topics[n].status] = lambda m: [m.state] + list(m.wrench) + list(m.offset)
@@ -211,14 +196,10 @@ def analyse(cfg, names, bags, out_dir, k_z):
     m = {"vehicle_count": float(len(names))}
     carry = (t_grid >= schedule.path_start) & (t_grid <= schedule.end)
     lifted = t_grid >= schedule.lift_end
-    # The point of the plate the master holds (its wire's attachment, from the start, when the
-    # wire hangs straight down) against the master's desired path: how the object follows the
-    # master. The plate's yaw is free (no vehicle resists it: k_x = k_y = 0 on the slaves), so
-    # its centre swings round behind the master in a turn; the centre against the master's path
-    # shifted by their initial offset is reported beside it (payload_centre_*).
-    rot = [quaternion_matrix(q) for q in P[:, 4:8]]
-    held_body = rot[0].T @ np.array(list(np.asarray(starts[master][:2]) - P[0, :2]) + [0.0])
-    held = np.array([P[k, :3] + rot[k] @ held_body for k in range(len(t_grid))])
+    # The point of the plate the master holds against the master's desired path (the plate's
+    # yaw is free, pfc_scenario/payload.py); the centre against the master's path shifted by
+    # their initial offset is reported beside it (payload_centre_*).
+    held, rot = payload.held_point(P, starts[master][:2])
     dev = np.linalg.norm(held[:, :2] - desired[master][:, :2], axis=1)
     m["payload_path_rms_m"] = float(np.sqrt(np.nanmean(dev[carry] ** 2)))
     m["payload_path_max_m"] = float(np.nanmax(dev[carry]))
@@ -229,9 +210,7 @@ def analyse(cfg, names, bags, out_dir, k_z):
     m["payload_centre_path_rms_m"] = float(np.sqrt(np.nanmean(dev_c[carry] ** 2)))
     m["payload_centre_path_max_m"] = float(np.nanmax(dev_c[carry]))
     m["payload_centre_goal_error_m"] = float(np.linalg.norm(P[-1, :2] - (goal + payload_offset)))
-    yaw = [math.atan2(r[1, 0], r[0, 0]) for r in (rot[0], rot[-1])]
-    m["payload_yaw_change_deg"] = float(math.degrees(
-        math.atan2(math.sin(yaw[1] - yaw[0]), math.cos(yaw[1] - yaw[0]))))
+    m["payload_yaw_change_deg"] = payload.yaw_change_deg(rot)
     m["payload_min_height_carry_m"] = float(np.nanmin(P[carry, 2]))
     m["payload_tilt_max_deg"] = float(np.nanmax(P[lifted, 3]))
     m["max_tilt_deg"] = float(max(np.nanmax(truth[n][:, 3]) for n in names))

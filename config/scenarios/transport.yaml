@@ -16,6 +16,6 @@ transport:
     - {offset: [-1.5, 1.0, 0.0], speed: 0.25, hold: 4.0}
     - {offset: [-2.5, 1.0, 0.0], speed: 0.25, hold: 8.0}
   analysis:
-    goal_tolerance: 0.35    # m, payload centre's final horizontal distance from its goal
+    goal_tolerance: 0.35    # m, final horizontal distance of the tube point the master holds from the master's goal (pfc_scenario/payload.py)
     min_payload_height: 0.3 # m, the tube must be carried, not dragged
     max_tilt_deg: 35.0      # no vehicle may tilt beyond this

@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include <Eigen/Cholesky>
+
 #include "passive_force_control/model/quaternion_utils.h"
 
 namespace passive_force_control::sim {
@@ -28,20 +30,50 @@ void EstimatorStandIn::sample(double dt) {
   const double sqrt_dt = std::sqrt(dt);
   position_offset_ += noise_.gaussian3(config_.position_drift * sqrt_dt);
   yaw_offset_ += noise_.gaussian(config_.yaw_drift * sqrt_dt);
-  // First-order Gauss-Markov errors, discretised exactly: e <- a e + s sqrt(1 - a^2) w with
-  // a = exp(-dt / tau), so that the stationary standard deviation is s for any dt; the first
-  // sample draws from the stationary law (no warm-up transient).
-  const auto markov = [this, dt](Eigen::Vector3d& e, double sigma, double tau) {
-    if (!(sigma > 0.0)) return;
+  // First-order Gauss-Markov attitude error, discretised exactly: e <- a e + s sqrt(1 - a^2) w
+  // with a = exp(-dt / tau), so that the stationary standard deviation is s for any dt; the
+  // first sample draws from the stationary law (no warm-up transient).
+  const double sigma_att = config_.attitude_error;
+  if (sigma_att > 0.0) {
     if (!errors_started_) {
-      e = noise_.gaussian3(sigma);
-      return;
+      attitude_error_ = noise_.gaussian3(sigma_att);
+    } else {
+      const double a = std::exp(-dt / config_.attitude_error_time_constant);
+      attitude_error_ = a * attitude_error_ + noise_.gaussian3(sigma_att * std::sqrt(1.0 - a * a));
     }
-    const double a = std::exp(-dt / tau);
-    e = a * e + noise_.gaussian3(sigma * std::sqrt(1.0 - a * a));
-  };
-  markov(velocity_error_, config_.velocity_error, config_.velocity_error_time_constant);
-  markov(attitude_error_, config_.attitude_error, config_.attitude_error_time_constant);
+  }
+  // The velocity error is the time derivative of a position error: a VI system integrates its
+  // velocity between image updates, and the updates pull the position back towards its
+  // landmarks. The pair (e_p, e_v = de_p/dt) is a critically damped second-order Gauss-Markov
+  // process, e_p'' + 2 w e_p' + w^2 e_p = white, w = 1/tau, with stationary covariance
+  // diag(s_p^2, s_v^2), s_p = s_v tau. Exact discretisation: x <- F x + chol(P - F P F') w.
+  const double sigma_v = config_.velocity_error;
+  if (sigma_v > 0.0) {
+    const double tau = config_.velocity_error_time_constant;
+    const double sigma_p = sigma_v * tau;
+    if (!errors_started_) {
+      position_error_ = noise_.gaussian3(sigma_p);
+      velocity_error_ = noise_.gaussian3(sigma_v);
+    } else {
+      const double w = 1.0 / tau;
+      const double decay = std::exp(-w * dt);
+      Eigen::Matrix2d transition;
+      transition << 1.0 + w * dt, dt, -w * w * dt, 1.0 - w * dt;
+      transition *= decay;
+      const Eigen::Matrix2d stationary =
+          Eigen::Vector2d(sigma_p * sigma_p, sigma_v * sigma_v).asDiagonal();
+      const Eigen::Matrix2d innovation =
+          stationary - transition * stationary * transition.transpose();
+      const Eigen::Matrix2d root = innovation.llt().matrixL();
+      for (int axis = 0; axis < 3; ++axis) {
+        const Eigen::Vector2d x(position_error_[axis], velocity_error_[axis]);
+        const Eigen::Vector2d next =
+            transition * x + root * Eigen::Vector2d(noise_.gaussian(1.0), noise_.gaussian(1.0));
+        position_error_[axis] = next[0];
+        velocity_error_[axis] = next[1];
+      }
+    }
+  }
   errors_started_ = true;
   // Relocalisation (loop closure): a Poisson process of jumps of the drifting offsets.
   if (config_.jump_rate > 0.0 && noise_.uniform() < 1.0 - std::exp(-config_.jump_rate * dt)) {
@@ -52,8 +84,8 @@ void EstimatorStandIn::sample(double dt) {
 
   const model::RigidBodyState& s = delayed.state;
   estimate_.stamp = delayed.time;
-  estimate_.position =
-      s.position + position_offset_ + fault_offset_ + noise_.gaussian3(config_.position_noise);
+  estimate_.position = s.position + position_offset_ + position_error_ + fault_offset_ +
+                       noise_.gaussian3(config_.position_noise);
   estimate_.velocity = s.velocity + velocity_error_ + noise_.gaussian3(config_.velocity_noise);
   const Eigen::Quaterniond yaw_drift(Eigen::AngleAxisd(yaw_offset_, Eigen::Vector3d::UnitZ()));
   const Eigen::Quaterniond attitude_noise =

@@ -64,12 +64,13 @@ EstimatorConfig EstimatorConfig::realistic(EstimatorType type) {
     c.rate_noise = 0.005;
     c.latency = 0.007;
   } else {
-    // VI: white parts as before plus correlated errors (docs/sim.md): velocity error
-    // 0.02 m/s over 2 s, attitude error 0.005 rad over 5 s, drift as before, 15 ms latency.
+    // VI: white parts as before plus correlated errors (docs/sim.md): a position error of 1 cm
+    // whose derivative is a 0.02 m/s velocity error (tau 0.5 s), attitude error 0.005 rad over
+    // 5 s, drift as before, 15 ms latency.
     c.velocity_noise = 0.01;
     c.attitude_noise = 0.002;
     c.velocity_error = 0.02;
-    c.velocity_error_time_constant = 2.0;
+    c.velocity_error_time_constant = 0.5;
     c.attitude_error = 0.005;
     c.attitude_error_time_constant = 5.0;
     c.jump_position = 0.05;  // the size of a relocalisation jump, when jump_rate > 0

@@ -24,6 +24,7 @@ using testing::testSceneConfig;
 
 // Velocity and attitude errors of a stand-in on a vehicle at rest, every control step.
 struct ErrorSeries {
+  std::vector<double> position_x;
   std::vector<double> velocity_x;
   std::vector<double> attitude_x;
   std::uint64_t jumps = 0;
@@ -38,6 +39,7 @@ ErrorSeries standInErrors(const EstimatorConfig& config, int control_steps) {
   for (int k = 0; k < control_steps; ++k) {
     for (int i = 1; i <= 10; ++i) s.record(truth, k * 0.01 + i * 0.001);
     s.sample(0.01);
+    e.position_x.push_back(s.estimate().position.x());
     e.velocity_x.push_back(s.estimate().velocity.x());
     e.attitude_x.push_back(model::rotationVectorFromQuaternion(s.estimate().orientation).x());
     e.final_position_error = s.estimate().position.norm();
@@ -82,16 +84,31 @@ TEST(Imperfections, MismatchReachesDragAndMotorTimeConstant) {
   EXPECT_NEAR(moved, 1.0 - std::exp(-0.010 / 0.0175), 0.05);
 }
 
-TEST(Imperfections, ViVelocityErrorIsGaussMarkov) {
+TEST(Imperfections, ViVelocityErrorIsTheDerivativeOfItsPositionError) {
   EstimatorConfig c = EstimatorConfig::defaults(EstimatorType::kVi);
   c.velocity_noise = 0.0;
+  c.position_noise = 0.0;
+  c.position_drift = 0.0;
   c.velocity_error = 0.05;
   c.velocity_error_time_constant = 1.0;
   const ErrorSeries e = standInErrors(c, 40000);  // 400 s, 400 correlation times
   EXPECT_NEAR(standardDeviation(e.velocity_x), 0.05, 0.1 * 0.05);
-  // Autocorrelation exp(-lag / tau): 0.61 at 0.5 s, 0.37 at 1 s.
-  EXPECT_NEAR(autocorrelation(e.velocity_x, 50), std::exp(-0.5), 0.1);
-  EXPECT_NEAR(autocorrelation(e.velocity_x, 100), std::exp(-1.0), 0.1);
+  // Critically damped second-order law: s_p = s_v tau, and the velocity's autocorrelation
+  // exp(-t / tau) (1 - t / tau): 0.30 at 0.5 s, 0 at 1 s, -0.14 at 2 s.
+  EXPECT_NEAR(standardDeviation(e.position_x), 0.05 * 1.0, 0.15 * 0.05);
+  EXPECT_NEAR(autocorrelation(e.velocity_x, 50), 0.5 * std::exp(-0.5), 0.1);
+  EXPECT_NEAR(autocorrelation(e.velocity_x, 100), 0.0, 0.1);
+  EXPECT_NEAR(autocorrelation(e.velocity_x, 200), -std::exp(-2.0), 0.1);
+  // Kinematically consistent: the position error's finite difference is the velocity error
+  // (within the O(dt / tau) of a difference quotient), unlike two independent errors.
+  double mismatch = 0.0, signal = 0.0;
+  for (std::size_t k = 1; k < e.position_x.size(); ++k) {
+    const double rate = (e.position_x[k] - e.position_x[k - 1]) / 0.01;
+    const double mean_velocity = 0.5 * (e.velocity_x[k] + e.velocity_x[k - 1]);
+    mismatch += (rate - mean_velocity) * (rate - mean_velocity);
+    signal += mean_velocity * mean_velocity;
+  }
+  EXPECT_LT(std::sqrt(mismatch / signal), 0.2);
   // White noise alone (the ideal stand-in) is uncorrelated after one step.
   EstimatorConfig white = EstimatorConfig::defaults(EstimatorType::kVi);
   const ErrorSeries w = standInErrors(white, 20000);

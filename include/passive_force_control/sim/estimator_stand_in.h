@@ -11,8 +11,9 @@ namespace passive_force_control::sim {
 
 /// Stands in for the vehicle's state estimation (motion capture or visual-inertial odometry):
 /// the true state `latency` ago, with white noise on every component and, for VI, a slowly
-/// drifting position and yaw offset (random walks), correlated (first-order Gauss-Markov)
-/// velocity and attitude errors and, optionally, relocalisation jumps of the offsets.
+/// drifting position and yaw offset (random walks), a correlated position error whose time
+/// derivative is the velocity error (second-order Gauss-Markov), a correlated attitude error
+/// (first-order Gauss-Markov) and, optionally, relocalisation jumps of the offsets.
 class EstimatorStandIn {
  public:
   EstimatorStandIn(const EstimatorConfig& config, double physics_period, NoiseSource noise);
@@ -39,7 +40,8 @@ class EstimatorStandIn {
   std::size_t newest_ = 0;
   Eigen::Vector3d position_offset_ = Eigen::Vector3d::Zero();
   double yaw_offset_ = 0.0;
-  Eigen::Vector3d velocity_error_ = Eigen::Vector3d::Zero();  // world, Gauss-Markov
+  Eigen::Vector3d position_error_ = Eigen::Vector3d::Zero();  // world, second-order Gauss-Markov
+  Eigen::Vector3d velocity_error_ = Eigen::Vector3d::Zero();  // its time derivative
   Eigen::Vector3d attitude_error_ = Eigen::Vector3d::Zero();  // body rotation vector
   bool errors_started_ = false;  // the Gauss-Markov states start from their stationary law
   std::uint64_t jumps_ = 0;
