@@ -177,7 +177,11 @@ def validate_grid(raw, source, package_root):
 
 
 def _slug(v):
-    return re.sub(r"[^A-Za-z0-9.]+", "-", str(v)).strip("-")
+    """A value in a run id: a minus sign becomes "m" (-0.05 -> m0.05, not the 0.05 of +0.05)."""
+    text = str(v)
+    if text.startswith("-"):
+        text = "m" + text[1:]
+    return re.sub(r"[^A-Za-z0-9.]+", "-", text).strip("-")
 
 
 def plan_runs(grid):

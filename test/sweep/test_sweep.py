@@ -87,6 +87,13 @@ class SweepTest(unittest.TestCase):
                          len(g["axes"]["estimate_source"]))
         self.assertEqual(len({r["id"] for r in runs}), len(runs))
 
+    def test_run_ids_keep_the_sign_of_an_axis_value(self):
+        g = gridlib.load_grid(os.path.join(ROOT, "config", "sweeps", "transport_leash.yaml"), ROOT)
+        names = {r["id"].split("_", 1)[1] for r in gridlib.plan_runs(g)}
+        self.assertIn("transport_s1_mismatch-m0.05", names)
+        self.assertIn("transport_s1_mismatch-0.05", names)
+        self.assertEqual(len(names), len(gridlib.plan_runs(g)))
+
     # -- the output folder -------------------------------------------------------------------------
     def test_existing_output_folder_is_refused_without_resume_or_force(self):
         out = os.path.join(self.dir, "out")
