@@ -20,6 +20,7 @@
   <arg name="lcm_url" default="udpm://239.255.76.67:7671?ttl=0" doc="own port: runs in parallel with other scenarios"/>
   <arg name="shutdown_at_end" default="true" doc="false: the driver's end does not end the launch (rostest)"/>
   <arg name="mav_name" default="firefly1"/>
+  <arg name="config_dir" default="$(find passive_force_control)/config" doc="the stack's configuration folder (base files and overlays, docs/parameters.md)"/>
 
   <!-- Model mismatch and scene overrides (world.launch; empty keeps the scene's): sweeps vary these. -->
   <arg name="mismatch" default=""/>
@@ -52,6 +53,7 @@
     <!-- The default stack with the leash role; the MPC's observer stays on: while the admittance
          is engaged the MPC takes its force as known (docs/control_design.md). -->
     <arg name="role" value="leash"/>
+    <arg name="config_dir" value="$(arg config_dir)"/>
     <arg name="estimator" value="$(arg estimator)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
     <arg name="record_bag" value="$(arg out_dir)/$(arg mav_name).bag"/>

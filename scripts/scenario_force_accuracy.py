@@ -165,4 +165,4 @@ def plot(out_dir, c, m):
 
 
 if __name__ == "__main__":
-    sys.exit(node.run_main(main) or 0)
+    sys.exit(node.run_main(main))

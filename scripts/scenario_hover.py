@@ -276,4 +276,4 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(node.run_main(main) or 0)
+    sys.exit(node.run_main(main))

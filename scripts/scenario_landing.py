@@ -22,6 +22,7 @@ metrics.json, landing.csv and landing.png:
 - max_climb_after_disengage_m: how far the vehicle rose above its touchdown height afterwards.
 """
 import os
+import sys
 
 import numpy as np
 import rospy
@@ -129,4 +130,4 @@ def plot(out_dir, c, m):
 
 
 if __name__ == "__main__":
-    node.run_main(main)
+    sys.exit(node.run_main(main))

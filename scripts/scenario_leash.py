@@ -23,6 +23,7 @@ The drag timing and the hand path come from the hand actor's profile in the worl
 same YAML the world runs), so nothing here duplicates the scene.
 """
 import os
+import sys
 
 import numpy as np
 import rospy
@@ -220,4 +221,4 @@ def plot(out_dir, t, p, h, ref, f_est, f_true, horizontal, d0, hand, metrics):
 
 
 if __name__ == "__main__":
-    node.run_main(main)
+    sys.exit(node.run_main(main))

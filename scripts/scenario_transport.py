@@ -15,6 +15,7 @@ import numpy as np
 import rospy
 
 from pfc_scenario import bag as bagtools
+from pfc_scenario import node
 from pfc_scenario import outputs
 from pfc_scenario import payload
 from pfc_scenario import plots
@@ -237,4 +238,4 @@ def main():
 
 
 if __name__ == "__main__":
-    sys.exit(main())
+    sys.exit(node.run_main(main))

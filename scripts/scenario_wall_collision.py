@@ -22,6 +22,7 @@ wall_collision.png:
   collision_held (the FSM stayed in COLLISION to the end).
 """
 import os
+import sys
 
 import numpy as np
 import rospy
@@ -150,4 +151,4 @@ def plot(out_dir, c, m):
 
 
 if __name__ == "__main__":
-    node.run_main(main)
+    sys.exit(node.run_main(main))

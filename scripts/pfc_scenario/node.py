@@ -30,11 +30,17 @@ def checked_param(name, default, check, what):
 
 
 def run_main(main):
-    """Runs main() and returns its result; a ROS shutdown while it blocks ends it quietly."""
+    """Runs main() and returns its result (0 when it returns nothing); a ROS shutdown while it
+    blocks ends it quietly. A refusal (RuntimeError, ValueError: a refused configuration, a
+    stack that never came up, a bad parameter) is logged as one FATAL line with the reason and
+    returns 1, so a required driver ends the launch and scripts/pfc_launch exits non-zero."""
     try:
-        return main()
+        return main() or 0
     except rospy.ROSInterruptException:
-        return None
+        return 0
+    except (RuntimeError, ValueError) as e:
+        rospy.logfatal("%s: %s", rospy.get_name(), e)
+        return 1
 
 
 def start_driver(tag):

@@ -18,14 +18,59 @@ ADMITTANCE_STACK_INPUTS = ("desired_pose", "desired_trajectory", "rotor_speeds",
                            "command/attitude_thrust")
 
 
+REFUSED = "configuration refused"  # every component's ERROR diagnostic when it refuses (docs)
+
+
+class ComponentRefusals:
+    """Listens on /diagnostics for any component's refusal of its configuration (ERROR status
+    "configuration refused", value `error` = the reason): a stack that refused will never
+    subscribe, so a driver waiting for it fails at once with the reason instead of waiting."""
+
+    def __init__(self):
+        from diagnostic_msgs.msg import DiagnosticArray
+        self.refusals = {}
+        self.heard = set()  # every status name heard (diagnostic_updater: "<node>: <name>")
+        self._sub = rospy.Subscriber("/diagnostics", DiagnosticArray, self._on, queue_size=50)
+
+    def _on(self, msg):
+        for st in msg.status:
+            self.heard.add(st.name)
+            if st.message == REFUSED:
+                values = {kv.key: kv.value for kv in st.values}
+                self.refusals.setdefault(st.name, values.get("error", st.message))
+
+    def check(self):
+        """RuntimeError naming every refusing component and its reason, if any refused."""
+        if self.refusals:
+            raise RuntimeError("configuration refused: " + "; ".join(
+                "%s: %s" % kv for kv in sorted(self.refusals.items())))
+
+    def close(self):
+        self._sub.unregister()
+
+
+_refusals = None
+
+
+def component_refusals():
+    """The driver's one ComponentRefusals listener (made at first use, after init_node)."""
+    global _refusals
+    if _refusals is None:
+        _refusals = ComponentRefusals()
+    return _refusals
+
+
 def wait_until_subscribed(node, topic, timeout=120.0):
-    """Blocks until `node` has subscribed `topic` at the master (RuntimeError on timeout)."""
+    """Blocks until `node` has subscribed `topic` at the master. RuntimeError at once when a
+    component refused its configuration (its ERROR diagnostic), and on timeout."""
+    refusals = component_refusals()
     master = rosgraph.Master(rospy.get_name())
     deadline = time.monotonic() + timeout
     while not rospy.is_shutdown():
         _, subscribers, _ = master.getSystemState()
         if any(t == topic and node in nodes for t, nodes in subscribers):
             return
+        refusals.check()
         if time.monotonic() > deadline:
             raise RuntimeError("%s did not subscribe %s within %.0f s" % (node, topic, timeout))
         time.sleep(0.1)
@@ -41,8 +86,35 @@ def wait_for_vehicle_stack(mav, topics, recorder=None, recorder_topic=None, time
     manager = "/%s/%s_manager" % (mav, mav)
     for topic in topics:
         wait_until_subscribed(manager, "/%s/%s" % (mav, topic), timeout)
+    wait_for_component_diagnostics(mav, timeout)
     for publisher in publishers:
         wait_for_publisher_connections(publisher)
+
+
+# The nodelets of a vehicle stack that report their configuration on /diagnostics (docs).
+STACK_COMPONENTS = ("force_estimator", "admittance_controller", "linear_mpc")
+
+
+def wait_for_component_diagnostics(mav, timeout=120.0):
+    """Blocks until every stack component of `mav` that is running (a node /<mav>/<component>)
+    has reported on /diagnostics, and raises RuntimeError with the reason if any refused its
+    configuration: the recorder subscribes the stack's topics too, so subscriptions alone do
+    not prove that the stack came up."""
+    refusals = component_refusals()
+    master = rosgraph.Master(rospy.get_name())
+    publishers, _, _ = master.getSystemState()
+    nodes = {n for t, ns in publishers for n in ns}
+    expected = [n for n in ("/%s/%s" % (mav, c) for c in STACK_COMPONENTS) if n in nodes]
+    deadline = time.monotonic() + timeout
+    while not rospy.is_shutdown():
+        refusals.check()
+        heard = {name.split(":", 1)[0] for name in list(refusals.heard)}
+        missing = [n for n in expected if n not in heard]
+        if not missing:
+            return
+        if time.monotonic() > deadline:
+            raise RuntimeError("no diagnostics from %s within %.0f s" % (missing, timeout))
+        time.sleep(0.05)
 
 
 def wait_for_admittance_stack(mav, hold_position, recorder, recorder_topic):
@@ -113,7 +185,7 @@ class _WorldRefusal:
 
     def _on(self, msg):
         for st in msg.status:
-            if st.name.endswith(WORLD_DIAGNOSTIC) and st.message == "configuration refused":
+            if st.name.endswith(WORLD_DIAGNOSTIC) and st.message == REFUSED:
                 values = {kv.key: kv.value for kv in st.values}
                 self.reason = values.get("error", st.message)
 
