@@ -18,7 +18,7 @@
   <arg name="mismatch_thrust_constant" default="" doc="fraction in (-0.5, 0.5): true thrust constant = nominal*(1+f)"/>
   <arg name="payload_mass" default="" doc="kg, the scene's payload body (refused without one); empty keeps the scene's"/>
   <arg name="wire_length" default="" doc="m, every wire the scene lists (refused without one); empty keeps the scene's"/>
-  <arg name="fault" default="" doc="one injected fault (docs/faults.md): gust, rotor_efficiency, rotor_failure, odometry_dropout, odometry_jump, wire_break; empty = the scene's faults only"/>
+  <arg name="fault" default="" doc="one injected fault (docs/faults.md): gust, rotor_efficiency, rotor_failure, odometry_dropout, odometry_jump, wire_break, lcm_loss, lcm_delay; empty = the scene's faults only"/>
   <arg name="fault_start" default="" doc="s of sim time; empty = 0"/>
   <arg name="fault_duration" default="" doc="s; empty or 0 = permanent"/>
   <arg name="fault_magnitude" default="" doc="N (gust), fraction (rotor_efficiency), m (odometry_jump)"/>

@@ -59,7 +59,13 @@ void LcmWorldServer::openStep(int64_t k) {
   open_step_ = k;
   for (Vehicle& v : vehicles_) {
     v.answered = false;
+    v.skipped = false;
   }
+}
+
+void LcmWorldServer::skipAnswer(int vehicle) {
+  Vehicle& v = vehicles_.at(vehicle);
+  v.skipped = true;
 }
 
 void LcmWorldServer::publishState(int vehicle, pfc_lcm::vehicle_state_t state) {
@@ -89,7 +95,7 @@ void LcmWorldServer::publishWorldStatus(pfc_lcm::world_status_t status) {
 
 bool LcmWorldServer::allAnswered() const {
   for (const Vehicle& v : vehicles_) {
-    if (!v.answered) {
+    if (!v.answered && !v.skipped) {
       return false;
     }
   }
@@ -111,7 +117,7 @@ LockstepResult LcmWorldServer::waitForAllCommands(double timeout_s) {
   pollCommands(0.0);
   result.complete = allAnswered();
   for (Vehicle& v : vehicles_) {
-    if (!v.answered) {
+    if (!v.answered && !v.skipped) {
       result.missing.push_back(v.name);
       ++v.counters.lockstep_timeouts;
     }

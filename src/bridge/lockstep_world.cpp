@@ -1,5 +1,6 @@
 #include "passive_force_control/bridge/lockstep_world.h"
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <thread>
@@ -153,7 +154,10 @@ LockstepWorld::LockstepWorld(sim::MujocoWorld* world, LcmWorldServer* server,
     }
   }
   autopilot_modes_.assign(world_->vehicleCount(), sim::AutopilotMode::kNormal);
+  delayed_.resize(world_->vehicleCount());
+  link_faults_.resize(world_->vehicleCount());
   status_.autopilot_modes = autopilot_modes_;
+  status_.link_faults = link_faults_;
   status_.link.resize(world_->vehicleCount());
   snapshot();
 }
@@ -257,23 +261,62 @@ bool LockstepWorld::endTimeReached() const {
   return config_.end_time > 0.0 && world_->time() >= config_.end_time - 1e-9;
 }
 
+/// The answers to the current step k, with the link faults at the world's end: a lost answer
+/// is discarded (the autopilot keeps its last command, then fails safe); a delayed one is
+/// queued and handed over at step k + delay / control period, stamped with that time (the
+/// autopilot receives it then). Commands keep their order: none overtakes a delayed one.
 void LockstepWorld::applyCommands() {
+  const uint64_t k = world_->step();
   for (int i = 0; i < server_->vehicleCount(); ++i) {
-    const std::optional<ReceivedCommand> cmd = server_->takeCommand(i);
+    std::optional<ReceivedCommand> cmd = server_->takeCommand(i);
+    const sim::LinkFaults& link = world_->linkFaults(i);
+    std::deque<DelayedCommand>& queue = delayed_[i];
+    if (cmd && link.command_lost) {
+      ++link_faults_[i].commands_lost;
+      cmd.reset();
+    }
+    if (cmd) {
+      const auto delay_steps =
+          static_cast<uint64_t>(std::llround(link.command_delay / world_->controlPeriod()));
+      if (delay_steps > 0 || !queue.empty()) {
+        const uint64_t after = queue.empty() ? 0 : queue.back().apply_step;
+        queue.push_back({std::max(k + delay_steps, after), *cmd});
+        link_faults_[i].commands_delayed += delay_steps > 0 ? 1 : 0;
+        cmd.reset();
+      }
+    }
+    bool from_queue = false;
+    while (!queue.empty() && queue.front().apply_step <= k) {
+      cmd = queue.front().command;
+      queue.pop_front();
+      from_queue = true;
+    }
     if (!cmd) {
       continue;  // no (usable) command: the autopilot keeps the last one, then fails safe
     }
     const sim::AttitudeThrustCommand c{cmd->values.roll, cmd->values.pitch, cmd->values.yaw_rate,
                                        cmd->values.thrust};
-    if (world_->setCommand(i, c, cmd->stamp) == sim::CommandResult::kRejected) {
+    const double stamp = from_queue ? world_->time() : cmd->stamp;
+    if (world_->setCommand(i, c, stamp) == sim::CommandResult::kRejected) {
       listener_->onCommandRejected(i, *cmd);
     }
   }
 }
 
+/// A vehicle whose state is withheld this step (odometry_dropout, or the state lost by
+/// lcm_loss; never step 0, the start-up handshake) gets nothing (no rotor speeds either: the stack never runs unsynchronised with
+/// the world), and the server does not wait for its answer.
 void LockstepWorld::publishVehicles() {
   const int64_t k = static_cast<int64_t>(world_->step());
   for (int i = 0; i < world_->vehicleCount(); ++i) {
+    // Step 0 is the start-up handshake: every vehicle gets it, whatever the faults.
+    const bool withheld =
+        k > 0 && (!world_->stateEstimateAvailable(i) || world_->linkFaults(i).state_lost);
+    if (withheld) {
+      server_->skipAnswer(i);
+      ++link_faults_[i].states_withheld;
+      continue;
+    }
     server_->publishState(i, vehicleStateMessage(k, world_->time(), world_->stateEstimate(i)));
     fillRotorSpeedsMessage(k, world_->measuredRotorSpeeds(i), &rotor_msg_);
     server_->publishRotorSpeeds(i, rotor_msg_);
@@ -336,6 +379,7 @@ void LockstepWorld::snapshot() {
   for (int i = 0; i < world_->vehicleCount(); ++i) {
     status_.autopilot_modes[i] = autopilot_modes_[i];
     status_.link[i] = server_->counters(i);
+    status_.link_faults[i] = link_faults_[i];
   }
   status_.unknown_vehicle_commands = server_->unknownVehicleCommands();
 }

@@ -233,6 +233,10 @@ class MujocoWorldNodelet : public nodelet::Nodelet, public bridge::LockstepListe
       stat.add(p + "sequence_gaps", v.sequence_gaps);
       stat.add(p + "out_of_order", v.out_of_order);
       stat.add(p + "lockstep_timeouts", v.lockstep_timeouts);
+      const bridge::LinkFaultCounters& f = s.link_faults[i];
+      stat.add(p + "states_withheld", f.states_withheld);
+      stat.add(p + "commands_lost", f.commands_lost);
+      stat.add(p + "commands_delayed", f.commands_delayed);
     }
   }
 

@@ -83,19 +83,6 @@ void applyFaultOverride(const ros::NodeHandle& pnh, sim::WorldConfig* config) {
   config->faults.push_back(f);
 }
 
-/// bridge::LockstepWorld sends every step's estimate (a lockstep vehicle answers each one), so
-/// a dropout would silently do nothing here: refused until the link can withhold a state.
-void refuseUnsupportedFaults(const sim::WorldConfig& config) {
-  for (std::size_t i = 0; i < config.faults.size(); ++i) {
-    if (config.faults[i].kind == sim::FaultKind::kOdometryDropout) {
-      throw ParameterError(
-          "faults[" + std::to_string(i) + "].name",
-          "odometry_dropout is not supported by the world nodelet yet (the lockstep link sends "
-          "every state; docs/faults.md)");
-    }
-  }
-}
-
 }  // namespace
 
 // Order: the one-fraction mismatch first, so the single ones can refine it.
@@ -132,7 +119,6 @@ void applyWorldLaunchOverrides(const ros::NodeHandle& pnh, sim::WorldConfig* con
     }
   }
   applyFaultOverride(pnh, config);
-  refuseUnsupportedFaults(*config);
   config->validate();
 }
 

@@ -9,17 +9,30 @@
 namespace passive_force_control::sim {
 namespace {
 
-constexpr std::array<std::pair<FaultKind, const char*>, 6> kNames{{
+constexpr std::array<std::pair<FaultKind, const char*>, 8> kNames{{
     {FaultKind::kGust, "gust"},
     {FaultKind::kRotorEfficiency, "rotor_efficiency"},
     {FaultKind::kRotorFailure, "rotor_failure"},
     {FaultKind::kOdometryDropout, "odometry_dropout"},
     {FaultKind::kOdometryJump, "odometry_jump"},
     {FaultKind::kWireBreak, "wire_break"},
+    {FaultKind::kLcmLoss, "lcm_loss"},
+    {FaultKind::kLcmDelay, "lcm_delay"},
 }};
 
 constexpr double kMaxGust = 50.0;  // N: several times the Firefly's weight
 constexpr double kMaxJump = 10.0;  // m
+// The longest window (s) in which the world may withhold every state of a vehicle
+// (odometry_dropout; lcm_loss of all packets) and then resume: the vehicle link accepts a
+// stream that jumps by up to 10 s (bridge::VehicleLinkConfig). Permanent ones are not limited.
+constexpr double kMaxWithheldWindow = 9.0;
+
+std::uint64_t mix(std::uint64_t x) {
+  x += 0x9e3779b97f4a7c15ULL;
+  x = (x ^ (x >> 30)) * 0xbf58476d1ce4e5b9ULL;
+  x = (x ^ (x >> 27)) * 0x94d049bb133111ebULL;
+  return x ^ (x >> 31);
+}
 
 }  // namespace
 
@@ -83,8 +96,23 @@ void FaultConfig::validate() const {
       require(magnitude >= 0.0 && magnitude <= kMaxJump, "magnitude", "must be in [0, 10] m");
       break;
     case FaultKind::kRotorFailure:
+      require(magnitude == 0.0, "magnitude", "has no meaning for rotor_failure");
+      break;
     case FaultKind::kOdometryDropout:
-      require(magnitude == 0.0, "magnitude", std::string("has no meaning for ") + toString(kind));
+      require(magnitude == 0.0, "magnitude", "has no meaning for odometry_dropout");
+      require(duration <= kMaxWithheldWindow, "duration",
+              "must be 0 (permanent) or <= 9 s (the vehicle link accepts no longer gap)");
+      break;
+    case FaultKind::kLcmLoss:
+      require(magnitude >= 0.0 && magnitude <= 1.0, "magnitude",
+              "must be in [0, 1] (fraction of the packets lost each way)");
+      require(magnitude < 1.0 || duration <= kMaxWithheldWindow, "duration",
+              "must be 0 (permanent) or <= 9 s when every packet is lost (the vehicle link "
+              "accepts no longer gap)");
+      break;
+    case FaultKind::kLcmDelay:
+      require(magnitude >= 0.0 && magnitude <= kMaxLcmDelay, "magnitude",
+              "must be in [0, 5] s (the commands' extra delay)");
       break;
     case FaultKind::kWireBreak:
       require(magnitude == 0.0, "magnitude", "has no meaning for wire_break");
@@ -98,6 +126,17 @@ void FaultConfig::validate() const {
   if (kind == FaultKind::kRotorEfficiency || kind == FaultKind::kRotorFailure) {
     require(rotor >= 0 && rotor < model::kRotorCount, "rotor", "must be a rotor index in [0, 5]");
   }
+}
+
+bool linkPacketLost(std::uint64_t seed, int vehicle, std::uint64_t step, LinkDirection direction,
+                    double fraction) {
+  if (!(fraction > 0.0)) return false;
+  std::uint64_t h = mix(seed ^ 0x4c434d6c6f737321ULL);  // "LCMloss!": a stream of its own
+  h = mix(h ^ static_cast<std::uint64_t>(vehicle));
+  h = mix(h ^ step);
+  h = mix(h ^ static_cast<std::uint64_t>(direction));
+  const double u = static_cast<double>(h >> 11) * 0x1.0p-53;  // uniform in [0, 1)
+  return u < fraction;
 }
 
 std::vector<std::size_t> FaultSchedule::activeAt(double t) const {

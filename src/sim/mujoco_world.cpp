@@ -76,6 +76,7 @@ struct Vehicle {
   ForceSensorReading sensor;
   Eigen::Vector3d wind = Eigen::Vector3d::Zero();  // world frame, this physics step
   bool odometry_available = true;                  // no odometry_dropout at the output time
+  LinkFaults link;                                 // lcm_loss / lcm_delay at the output time
   Eigen::Vector3d odometry_jump = Eigen::Vector3d::Zero();           // odometry_jump offsets, world
   model::RotorVector rotor_efficiency = model::RotorVector::Ones();  // rotor_efficiency faults
   std::array<bool, model::kRotorCount> rotor_failed{};               // rotor_failure faults
@@ -248,7 +249,9 @@ void MujocoWorld::Impl::applyFaults(double time) {
       }
       case FaultKind::kOdometryDropout:
       case FaultKind::kOdometryJump:
-        break;  // the estimator output path: updateOdometryFaults
+      case FaultKind::kLcmLoss:
+      case FaultKind::kLcmDelay:
+        break;  // the estimator output and the link: updateOdometryFaults
     }
   }
 }
@@ -258,7 +261,11 @@ void MujocoWorld::Impl::updateOdometryFaults(double time) {
   for (Vehicle& v : vehicles_) {
     v.odometry_available = true;
     v.odometry_jump.setZero();
+    v.link = LinkFaults{};
   }
+  // The step whose estimate is output now (the control steps are on the 10 ms grid).
+  const auto step =
+      static_cast<std::uint64_t>(std::llround(time / (kPhysicsPeriod * kStepsPerControl)));
   const std::vector<FaultConfig>& faults = faults_.faults();
   for (std::size_t i = 0; i < faults.size(); ++i) {
     const FaultConfig& f = faults[i];
@@ -267,6 +274,16 @@ void MujocoWorld::Impl::updateOdometryFaults(double time) {
     if (f.kind == FaultKind::kOdometryDropout) v.odometry_available = false;
     if (f.kind == FaultKind::kOdometryJump)
       v.odometry_jump += f.magnitude * f.direction.normalized();
+    if (f.kind == FaultKind::kLcmLoss) {
+      const int index = fault_targets_[i];
+      v.link.state_lost = v.link.state_lost ||
+                          linkPacketLost(config_.seed, index, step, LinkDirection::kState,
+                                         f.magnitude);
+      v.link.command_lost = v.link.command_lost ||
+                            linkPacketLost(config_.seed, index, step, LinkDirection::kCommand,
+                                           f.magnitude);
+    }
+    if (f.kind == FaultKind::kLcmDelay) v.link.command_delay += f.magnitude;
   }
   for (Vehicle& v : vehicles_) v.estimator.setFaultOffset(v.odometry_jump);
 }
@@ -977,6 +994,9 @@ const StateEstimate& MujocoWorld::stateEstimate(int vehicle) const {
 }
 bool MujocoWorld::stateEstimateAvailable(int vehicle) const {
   return impl_->vehicle(vehicle).odometry_available;
+}
+const LinkFaults& MujocoWorld::linkFaults(int vehicle) const {
+  return impl_->vehicle(vehicle).link;
 }
 int MujocoWorld::activeFaultCount() const {
   return impl_->faults_.activeCount(impl_->data_->time);

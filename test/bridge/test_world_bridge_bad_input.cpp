@@ -409,7 +409,9 @@ TEST(WorldBadInput, BadFaultOverrideIsRefusedNamingTheKey) {
       {{{"fault", "gust"}, {"fault_target", "firefly9"}},
        {{"fault_magnitude", 3.0}},
        "faults[0].target"},
-      {{{"fault", "odometry_dropout"}}, {{"fault_duration", 1.0}}, "faults[0].name"},
+      {{{"fault", "lcm_loss"}}, {{"fault_magnitude", 1.5}}, "fault_magnitude"},
+      {{{"fault", "lcm_loss"}}, {{"fault_magnitude", -0.1}}, "fault_magnitude"},
+      {{{"fault", "lcm_delay"}}, {{"fault_magnitude", -0.2}}, "fault_magnitude"},
   };
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const std::string name = "/bad_fault_world_" + std::to_string(i);

@@ -64,7 +64,7 @@ TEST(FaultSchedule, ParsesEveryField) {
   EXPECT_EQ(f.direction, Eigen::Vector3d(0, 1, 0));
   EXPECT_EQ(parse("{name: rotor_failure, rotor: 3}").rotor, 3);
   for (const char* name : {"gust", "rotor_efficiency", "rotor_failure", "odometry_dropout",
-                           "odometry_jump", "wire_break"}) {
+                           "odometry_jump", "wire_break", "lcm_loss", "lcm_delay"}) {
     FaultKind kind;
     ASSERT_TRUE(faultKindFromString(name, &kind)) << name;
     EXPECT_STREQ(toString(kind), name);
@@ -88,6 +88,17 @@ TEST(FaultSchedule, BadEntriesAreRefusedNamingTheKey) {
   EXPECT_EQ(refusedKey("{name: odometry_jump, magnitude: 11}"), "faults[0].magnitude");
   EXPECT_EQ(refusedKey("{name: odometry_dropout, magnitude: 1}"), "faults[0].magnitude");
   EXPECT_EQ(refusedKey("{name: wire_break, duration: 1}"), "faults[0].duration");
+  EXPECT_EQ(refusedKey("{name: lcm_loss, magnitude: 1.5}"), "faults[0].magnitude");
+  EXPECT_EQ(refusedKey("{name: lcm_loss, magnitude: -0.1}"), "faults[0].magnitude");
+  EXPECT_EQ(refusedKey("{name: lcm_loss, magnitude: .nan}"), "faults[0].magnitude");
+  EXPECT_EQ(refusedKey("{name: lcm_delay, magnitude: -0.05}"), "faults[0].magnitude");
+  EXPECT_EQ(refusedKey("{name: lcm_delay, magnitude: 6}"), "faults[0].magnitude");
+  EXPECT_EQ(refusedKey("{name: lcm_loss, magnitude: 1, duration: 10}"), "faults[0].duration");
+  EXPECT_EQ(refusedKey("{name: odometry_dropout, duration: 9.5}"), "faults[0].duration");
+  EXPECT_EQ(refusedKey("{name: odometry_dropout, duration: 9}"), "(accepted)");
+  EXPECT_EQ(refusedKey("{name: lcm_loss, magnitude: 1}"), "(accepted)");
+  EXPECT_EQ(refusedKey("{name: lcm_loss, magnitude: 0.1, duration: 1}"), "(accepted)");
+  EXPECT_EQ(refusedKey("{name: lcm_delay, magnitude: 0.2, duration: 1}"), "(accepted)");
   EXPECT_EQ(refusedKey("{name: gust, magnitude: abc}"), "faults[0].magnitude");
   EXPECT_EQ(refusedKey("{name: gust, magnitude: 3}"), "(accepted)");
 }

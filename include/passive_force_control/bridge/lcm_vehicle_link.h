@@ -28,9 +28,11 @@ struct VehicleLinkConfig {
   double max_rotor_speed_reading = 1.2 * 838.0;  // rad/s, noise margin above the rotor limit
   double quaternion_tolerance = 1e-3;
   /// A stream may advance by at most this many steps and seconds per message (more: dropped,
-  /// until 5 consecutive messages agree on the new origin; see StreamOrder).
-  int64_t max_step_jump = 100;
-  double max_stamp_jump = 1.0;
+  /// until 5 consecutive messages agree on the new origin; see StreamOrder). Above the longest
+  /// gap a world fault may leave (9 s, sim::FaultConfig::validate): in lockstep the world waits
+  /// for the answer to the first state after the gap, which must not be dropped.
+  int64_t max_step_jump = 1000;
+  double max_stamp_jump = 10.0;
   /// Throws ParameterError for impossible values.
   void validate() const;
 };

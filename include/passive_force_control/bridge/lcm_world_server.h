@@ -78,6 +78,10 @@ class LcmWorldServer {
   void openStep(int64_t k);
   int64_t openStepIndex() const { return open_step_; }
 
+  /// The open step's state was not sent to `vehicle` (a fault withheld it): its answer is not
+  /// awaited (counts as answered, with no command). A command for the step is still taken.
+  void skipAnswer(int vehicle);
+
   /// Publish functions fill in `seq` (per channel) themselves.
   void publishState(int vehicle, pfc_lcm::vehicle_state_t state);
   void publishRotorSpeeds(int vehicle, pfc_lcm::rotor_speeds_t speeds);
@@ -113,6 +117,7 @@ class LcmWorldServer {
     int64_t rotor_seq = 0;
     SequenceTracker command_seq;
     bool answered = false;
+    bool skipped = false;  // the open step's state was withheld: no answer awaited
     int64_t last_accepted_step = -1;
     std::optional<ReceivedCommand> pending;
     WorldVehicleCounters counters;

@@ -1,6 +1,7 @@
 #pragma once
 
 #include <chrono>
+#include <deque>
 #include <cstdint>
 #include <functional>
 #include <mutex>
@@ -95,6 +96,13 @@ class LockstepListener {
   virtual void onIteration() {}
 };
 
+/// Per vehicle: what the link faults did (docs/faults.md).
+struct LinkFaultCounters {
+  uint64_t states_withheld = 0;   // steps whose state was not sent (odometry_dropout, lcm_loss)
+  uint64_t commands_lost = 0;     // answers received and discarded (lcm_loss)
+  uint64_t commands_delayed = 0;  // answers applied later than their step (lcm_delay)
+};
+
 /// Diagnostics numbers, copied at the end of each step (readable from any thread).
 struct LockstepStatus {
   double time = 0.0;
@@ -105,6 +113,7 @@ struct LockstepStatus {
   sim::WorldCounters world;
   std::vector<sim::AutopilotMode> autopilot_modes;
   std::vector<WorldVehicleCounters> link;
+  std::vector<LinkFaultCounters> link_faults;
   uint64_t unknown_vehicle_commands = 0;
 };
 
@@ -155,7 +164,15 @@ class LockstepWorld {
   LockstepListener* listener_;
   LockstepListener no_listener_;
 
+  /// An answer held back by lcm_delay until the world reaches `apply_step`.
+  struct DelayedCommand {
+    uint64_t apply_step = 0;
+    ReceivedCommand command;
+  };
+
   pfc_lcm::rotor_speeds_t rotor_msg_{};
+  std::vector<std::deque<DelayedCommand>> delayed_;  // per vehicle, apply_step non-decreasing
+  std::vector<LinkFaultCounters> link_faults_;
   pfc_lcm::ground_truth_t truth_msg_{};
   std::vector<sim::AutopilotMode> autopilot_modes_;
   uint64_t problems_reported_ = 0;

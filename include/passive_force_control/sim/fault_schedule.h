@@ -1,6 +1,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,8 @@ enum class FaultKind {
   kOdometryDropout,  // the target's state estimate is not sent
   kOdometryJump,     // the target's estimate jumps by `magnitude` m along `direction`
   kWireBreak,        // the wire (tendon) `target` fails: no tension from then on
+  kLcmLoss,          // each state / command of the target is lost with probability `magnitude`
+  kLcmDelay,         // the target's commands are applied `magnitude` s late
 };
 
 const char* toString(FaultKind kind);
@@ -28,7 +31,8 @@ struct FaultConfig {
   FaultKind kind = FaultKind::kGust;
   double start = 0.0;      // s, world time
   double duration = 0.0;   // s; 0 = permanent
-  double magnitude = 0.0;  // N (gust), fraction (rotor_efficiency), m (odometry_jump)
+  /// N (gust), fraction (rotor_efficiency, lcm_loss), m (odometry_jump), s (lcm_delay)
+  double magnitude = 0.0;
   /// Vehicle name ("" = the first vehicle), or for wire_break the wire's tendon ("" = the
   /// first wire).
   std::string target;
@@ -45,6 +49,25 @@ struct FaultConfig {
 
 /// Which faults are active at a time: a pure function of the list and t, so that the
 /// schedule is deterministic and the same in every run with the same config.
+/// The longest lcm_delay (s).
+constexpr double kMaxLcmDelay = 5.0;
+
+/// Which way a packet travels on the LCM link.
+enum class LinkDirection { kState = 0, kCommand = 1 };
+
+/// Whether the packet of `vehicle` at control step `step` going `direction` is lost under an
+/// lcm_loss of `fraction`: a counter-based draw (splitmix64 of seed, vehicle, step, direction),
+/// so the decision depends on nothing but its arguments (no RNG state, no call order).
+bool linkPacketLost(std::uint64_t seed, int vehicle, std::uint64_t step, LinkDirection direction,
+                    double fraction);
+
+/// The link faults for one vehicle's packets of one control step.
+struct LinkFaults {
+  bool state_lost = false;     // the state (and rotor speeds) of this step is not sent
+  bool command_lost = false;   // the answer to this step is received and discarded
+  double command_delay = 0.0;  // s: the answer to this step is applied this much later
+};
+
 class FaultSchedule {
  public:
   FaultSchedule() = default;

@@ -74,6 +74,9 @@ class MujocoWorld {
   /// False while an odometry_dropout fault holds this step's estimate back: the caller must
   /// not send stateEstimate(vehicle) this step (docs/faults.md).
   bool stateEstimateAvailable(int vehicle) const;
+  /// lcm_loss and lcm_delay for this step's packets of the vehicle (docs/faults.md): the link
+  /// (bridge::LockstepWorld) applies them at the world's end.
+  const LinkFaults& linkFaults(int vehicle) const;
   /// Faults of config().faults active at time().
   int activeFaultCount() const;
   const RotorSpeedMeasurement& measuredRotorSpeeds(int vehicle) const;

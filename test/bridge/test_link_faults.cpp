@@ -1,0 +1,245 @@
+// Link faults through the real LCM link, run by bridge::LockstepWorld (the world nodelet's
+// runner): an odometry_dropout withholds exactly its window of states and the world does not
+// wait for answers to them; lcm_loss loses exactly the packets its seeded draw names, each
+// way; lcm_delay applies the answers late. Every case runs twice with one seed: bit-identical.
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <cstring>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "hover_test_controller.h"
+#include "lcm_test_util.h"
+#include "passive_force_control/bridge/lcm_vehicle_link.h"
+#include "passive_force_control/bridge/lockstep_world.h"
+#include "passive_force_control/sim/mujoco_world.h"
+
+namespace bridge = passive_force_control::bridge;
+namespace sim = passive_force_control::sim;
+using passive_force_control::bridge::test::HoverTestController;
+using passive_force_control::model::FireflyParameters;
+
+namespace {
+
+constexpr int kSteps = 300;  // 3 s
+
+/// Answers every state with the hover controller's command and records the steps it got.
+class RecordingVehicle : public bridge::VehicleLinkListener {
+ public:
+  RecordingVehicle(const std::string& url, const std::string& name)
+      : controller_(FireflyParameters().totalMass(), FireflyParameters().gravity) {
+    bridge::VehicleLinkConfig c;
+    c.url = url;
+    c.vehicle = name;
+    c.limits = bridge::CommandLimits::forVehicle(FireflyParameters(), 0.6, 3.0);
+    link_ = std::make_unique<bridge::LcmVehicleLink>(c, this);
+    controller_.setTarget(Eigen::Vector3d(0.2, -0.1, 1.8));
+    thread_ = std::thread([this] {
+      while (running_) link_->handle(0.01);
+    });
+  }
+  ~RecordingVehicle() override {
+    running_ = false;
+    thread_.join();
+  }
+  void onState(const pfc_lcm::vehicle_state_t& s) override {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (steps_.empty() || steps_.back() != s.step) steps_.push_back(s.step);  // not re-sends
+    }
+    const Eigen::Quaterniond q(s.orientation[0], s.orientation[1], s.orientation[2],
+                               s.orientation[3]);
+    const auto cmd =
+        controller_.compute(Eigen::Vector3d(s.position[0], s.position[1], s.position[2]),
+                            Eigen::Vector3d(s.velocity[0], s.velocity[1], s.velocity[2]), q);
+    link_->sendCommand({cmd.roll, cmd.pitch, cmd.yaw_rate, cmd.thrust}, s.stamp);
+  }
+  void onRotorSpeeds(const pfc_lcm::rotor_speeds_t&) override {}
+  void onLinkProblem(bridge::LinkProblem, const std::string&) override {}
+  std::vector<int64_t> steps() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    return steps_;
+  }
+
+ private:
+  HoverTestController controller_;
+  std::unique_ptr<bridge::LcmVehicleLink> link_;
+  std::atomic<bool> running_{true};
+  std::thread thread_;
+  std::mutex mutex_;
+  std::vector<int64_t> steps_;
+};
+
+class TruthLog : public bridge::LockstepListener {
+ public:
+  void onStepped(const sim::MujocoWorld& world) override {
+    const auto& x = world.groundTruth().vehicles[0].state;
+    log.insert(log.end(), x.position.data(), x.position.data() + 3);
+    log.insert(log.end(), x.velocity.data(), x.velocity.data() + 3);
+    log.insert(log.end(), x.orientation.coeffs().data(), x.orientation.coeffs().data() + 4);
+    modes.push_back(world.autopilotMode(0));
+  }
+  std::vector<double> log;  // 10 numbers per step
+  std::vector<sim::AutopilotMode> modes;
+};
+
+struct Flight {
+  std::vector<double> log;
+  std::vector<sim::AutopilotMode> modes;
+  std::vector<int64_t> received;  // steps whose state reached the vehicle
+  bridge::LockstepStatus status;
+};
+
+sim::FaultConfig fault(sim::FaultKind kind, double start, double duration, double magnitude) {
+  sim::FaultConfig f;
+  f.kind = kind;
+  f.start = start;
+  f.duration = duration;
+  f.magnitude = magnitude;
+  return f;
+}
+
+Flight fly(std::uint64_t seed, const std::vector<sim::FaultConfig>& faults) {
+  sim::installMujocoHandlers();
+  sim::WorldConfig config =
+      sim::WorldConfig::fromYamlFile(std::string(PFC_SOURCE_DIR) + "/test/bridge/world_hover.yaml");
+  config.seed = seed;
+  config.faults = faults;
+  sim::MujocoWorld world(config);
+  const std::string url = bridge::test::privateLcmUrl();
+  bridge::WorldServerConfig wc;
+  wc.url = url;
+  wc.vehicles = world.vehicleNames();
+  wc.limits = bridge::CommandLimits::forVehicle(world.nominalParameters(), 0.6, 3.0);
+  bridge::LcmWorldServer server(wc);
+  RecordingVehicle vehicle(url, world.vehicleNames()[0]);
+  bridge::LockstepConfig run;
+  run.lockstep_timeout = 5.0;
+  run.end_time = kSteps * world.controlPeriod();
+  TruthLog truth;
+  bridge::LockstepWorld runner(&world, &server, run, &truth);
+  const bridge::LockstepOutcome outcome = runner.run([] { return true; });
+  EXPECT_FALSE(outcome.failed()) << outcome.reason;
+  EXPECT_EQ(world.step(), static_cast<uint64_t>(kSteps));
+  // The state of the end step is sent but not awaited: only the steps the world waited for.
+  Flight f{truth.log, truth.modes, {}, runner.status()};
+  for (const int64_t k : vehicle.steps()) {
+    if (k < kSteps) f.received.push_back(k);
+  }
+  return f;
+}
+
+bool sameBits(const std::vector<double>& a, const std::vector<double>& b, std::size_t n) {
+  return a.size() >= n && b.size() >= n && std::memcmp(a.data(), b.data(), n * sizeof(double)) == 0;
+}
+
+}  // namespace
+
+TEST(LinkFaults, OneSecondDropoutWithholdsExactlyItsWindowDeterministically) {
+  const std::vector<sim::FaultConfig> faults = {
+      fault(sim::FaultKind::kOdometryDropout, 1.0, 1.0, 0.0)};
+  const Flight a = fly(3, faults);
+  const Flight b = fly(3, faults);
+  const Flight ideal = fly(3, {});
+  EXPECT_EQ(a.status.link_faults[0].states_withheld, 100u);
+  EXPECT_EQ(ideal.status.link_faults[0].states_withheld, 0u);
+  // Steps 100..199 never reached the vehicle, every other one did (0..299).
+  std::vector<int64_t> expected;
+  for (int64_t k = 0; k < kSteps; ++k) {
+    if (k < 100 || k >= 200) expected.push_back(k);
+  }
+  EXPECT_EQ(a.received, expected);
+  EXPECT_EQ(a.status.link[0].lockstep_timeouts, 0u);
+  // Flying on its last command, the autopilot failed safe during the window (level hold).
+  bool failsafe = false;
+  for (int k = 100; k < 200; ++k) failsafe = failsafe || a.modes[k] != sim::AutopilotMode::kNormal;
+  EXPECT_TRUE(failsafe);
+  EXPECT_EQ(a.modes.back(), sim::AutopilotMode::kNormal) << "commands after the window";
+  ASSERT_EQ(a.log.size(), b.log.size());
+  EXPECT_TRUE(sameBits(a.log, b.log, a.log.size())) << "same seed, different truth";
+  // Unchanged before the fault (the truth of steps 1..100), changed after it.
+  EXPECT_TRUE(sameBits(a.log, ideal.log, 100 * 10));
+  EXPECT_FALSE(sameBits(a.log, ideal.log, a.log.size()));
+}
+
+TEST(LinkFaults, LcmLossLosesExactlyTheSeededPacketsEachWay) {
+  const std::vector<sim::FaultConfig> faults = {fault(sim::FaultKind::kLcmLoss, 0.0, 0.0, 0.1)};
+  const Flight a = fly(3, faults);
+  const Flight b = fly(3, faults);
+  // The draws are a function of (seed, vehicle, step, direction): recount them here.
+  std::vector<int64_t> expected{0};  // step 0 is the start-up handshake: always sent
+  uint64_t lost_states = 0;
+  uint64_t lost_commands = 0;
+  // States 1..300 are drawn (300: sent as the run ends, not awaited); answers 1..299 applied.
+  for (uint64_t k = 1; k <= kSteps; ++k) {
+    if (sim::linkPacketLost(3, 0, k, sim::LinkDirection::kState, 0.1)) {
+      ++lost_states;
+      continue;
+    }
+    if (k == kSteps) break;
+    expected.push_back(static_cast<int64_t>(k));
+    if (sim::linkPacketLost(3, 0, k, sim::LinkDirection::kCommand, 0.1)) ++lost_commands;
+  }
+  EXPECT_GT(lost_states, 10u);  // about 30 of 299
+  EXPECT_LT(lost_states, 60u);
+  EXPECT_GT(lost_commands, 10u);
+  EXPECT_EQ(a.status.link_faults[0].states_withheld, lost_states);
+  EXPECT_EQ(a.status.link_faults[0].commands_lost, lost_commands);
+  EXPECT_EQ(a.received, expected);
+  EXPECT_EQ(a.status.link[0].lockstep_timeouts, 0u);
+  EXPECT_TRUE(sameBits(a.log, b.log, a.log.size())) << "same seed, different truth";
+  // The vehicle still reached its target: 10 % loss is a disturbance, not a failure.
+  const std::size_t last = a.log.size() - 10;
+  EXPECT_NEAR(a.log[last + 0], 0.2, 0.1);
+  EXPECT_NEAR(a.log[last + 2], 1.8, 0.1);
+  // Another seed draws other packets.
+  const Flight c = fly(4, faults);
+  EXPECT_NE(c.received, a.received);
+}
+
+TEST(LinkFaults, LcmDelayAppliesTheAnswersLateDeterministically) {
+  const std::vector<sim::FaultConfig> faults = {
+      fault(sim::FaultKind::kLcmDelay, 1.0, 1.0, 0.2)};
+  const Flight a = fly(3, faults);
+  const Flight b = fly(3, faults);
+  const Flight ideal = fly(3, {});
+  // Every answer to steps 100..199 was delayed, and nothing was lost or withheld.
+  EXPECT_EQ(a.status.link_faults[0].commands_delayed, 100u);
+  EXPECT_EQ(a.status.link_faults[0].commands_lost, 0u);
+  EXPECT_EQ(a.status.link_faults[0].states_withheld, 0u);
+  // 0.2 s without a command at the window's start: the autopilot's failsafe (50 ms) held level,
+  // and it was back on commands once they arrived.
+  bool failsafe = false;
+  for (int k = 100; k < 125; ++k) failsafe = failsafe || a.modes[k] != sim::AutopilotMode::kNormal;
+  EXPECT_TRUE(failsafe);
+  EXPECT_EQ(a.modes[150], sim::AutopilotMode::kNormal);
+  EXPECT_EQ(a.modes.back(), sim::AutopilotMode::kNormal);
+  EXPECT_TRUE(sameBits(a.log, b.log, a.log.size())) << "same seed, different truth";
+  EXPECT_TRUE(sameBits(a.log, ideal.log, 100 * 10));
+  EXPECT_FALSE(sameBits(a.log, ideal.log, a.log.size()));
+}
+
+TEST(LinkFaults, PacketDrawIsAPureFunctionWithTheGivenRate) {
+  int lost = 0;
+  for (uint64_t k = 0; k < 20000; ++k) {
+    lost += sim::linkPacketLost(7, 1, k, sim::LinkDirection::kCommand, 0.1) ? 1 : 0;
+    EXPECT_FALSE(sim::linkPacketLost(7, 1, k, sim::LinkDirection::kCommand, 0.0));
+    EXPECT_TRUE(sim::linkPacketLost(7, 1, k, sim::LinkDirection::kCommand, 1.0));
+  }
+  EXPECT_GT(lost, 1800);  // 2000 expected, sd 42
+  EXPECT_LT(lost, 2200);
+  int same = 0;
+  int other_way = 0;
+  for (uint64_t k = 0; k < 2000; ++k) {
+    const bool a = sim::linkPacketLost(7, 1, k, sim::LinkDirection::kState, 0.5);
+    same += a == sim::linkPacketLost(7, 1, k, sim::LinkDirection::kState, 0.5) ? 1 : 0;
+    other_way += a == sim::linkPacketLost(7, 1, k, sim::LinkDirection::kCommand, 0.5) ? 1 : 0;
+  }
+  EXPECT_EQ(same, 2000);
+  EXPECT_GT(other_way, 850);  // independent draws agree about half the time
+  EXPECT_LT(other_way, 1150);
+}
