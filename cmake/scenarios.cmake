@@ -36,6 +36,12 @@ if(CATKIN_ENABLE_TESTING)
       set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_sim_${test}.test
         PROPERTIES RUN_SERIAL TRUE)
     endforeach()
+    # Faults in the closed loop (docs/faults.md): short hovers and a transport with a wire break.
+    foreach(test dropout lcm_loss rotor_80 gust wire_break)
+      add_rostest(test/sim_fault_${test}.test DEPENDENCIES ${PFC_SCENARIO_NODELETS})
+      set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_sim_fault_${test}.test
+        PROPERTIES RUN_SERIAL TRUE)
+    endforeach()
     # Bad starts of a driver (pfc_scenario.stack.start_positions): refused world, unknown vehicle.
     add_rostest(test/scenarios/start_positions.test DEPENDENCIES pfc_world_nodelet)
     # N + 1 ROS masters (world, four vehicles) beside rostest's own: alone as well.

@@ -35,6 +35,8 @@
   <arg name="fault_duration" default=""/>
   <arg name="fault_magnitude" default=""/>
   <arg name="fault_target" default=""/>
+  <arg name="fault_only" default="false" doc="end the run at the fault's evaluation end (no step, no pull)"/>
+  <arg name="fault_recovery_window" default="4.0" doc="s after the fault's end in which it must recover"/>
   <!-- The driver loads the world nodelet once the vehicle stack is up and connected to it. -->
   <include file="$(find passive_force_control)/launch/world.launch">
     <arg name="load" value="false"/>
@@ -79,5 +81,12 @@
     <param name="hover_height" value="$(arg hover_height)"/>
     <param name="step_size" value="$(arg step_size)"/>
     <param name="with_estimator" value="$(arg with_estimator)"/>
+    <!-- The judge's view of the launch line's fault (docs/faults.md, outcome metrics). -->
+    <param name="fault" type="str" value="$(arg fault)"/>
+    <param name="fault_start" type="str" value="$(arg fault_start)"/>
+    <param name="fault_duration" type="str" value="$(arg fault_duration)"/>
+    <param name="fault_target" type="str" value="$(arg fault_target)"/>
+    <param name="fault_only" value="$(arg fault_only)"/>
+    <param name="fault_recovery_window" value="$(arg fault_recovery_window)"/>
   </node>
 </launch>

@@ -28,6 +28,7 @@
   <arg name="fault_duration" default=""/>
   <arg name="fault_magnitude" default=""/>
   <arg name="fault_target" default=""/>
+  <arg name="fault_recovery_window" default="4.0" doc="s after the fault's end in which it must recover"/>
   <!-- The driver loads the world nodelet once every stack is up and connected to it. -->
   <include file="$(find passive_force_control)/launch/world.launch">
     <arg name="load" value="false"/>
@@ -78,5 +79,13 @@
     <!-- k_z of the slave: the one admittance base file (the slave overlay does not change it). -->
     <param name="slave_admittance_config" value="$(find passive_force_control)/config/admittance.yaml"/>
     <param name="out_dir" value="$(arg out_dir)"/>
+    <!-- The judge's view of the faults (docs/faults.md, outcome metrics): the scene's list and
+         the launch line's one. -->
+    <param name="world_config" value="$(arg world_config)"/>
+    <param name="fault" type="str" value="$(arg fault)"/>
+    <param name="fault_start" type="str" value="$(arg fault_start)"/>
+    <param name="fault_duration" type="str" value="$(arg fault_duration)"/>
+    <param name="fault_target" type="str" value="$(arg fault_target)"/>
+    <param name="fault_recovery_window" value="$(arg fault_recovery_window)"/>
   </node>
 </launch>

@@ -20,6 +20,7 @@ from geometry_msgs.msg import Transform, Twist
 from trajectory_msgs.msg import MultiDOFJointTrajectory, MultiDOFJointTrajectoryPoint
 
 from pfc_scenario import bag as pbag
+from pfc_scenario import fault_outcome
 from pfc_scenario import node
 from pfc_scenario import outputs
 from pfc_scenario import plots
@@ -123,14 +124,34 @@ class Driver:
         if not (self.takeoff_start < self.hover_window[0] <= self.step_time):
             raise RuntimeError("sim_hover: need takeoff_start < hover_window[0] <= step_time")
         self.end_time = self.pull_end + self.end_margin
+        # Faults (docs/faults.md): the scene's list and the launch line's one. The outcome is
+        # judged from the fault's start to its end + ~fault_recovery_window, and before the step.
+        self.faults = fault_outcome.run_faults(rospy.get_param("~world_config"), {
+            k: rospy.get_param("~" + k, "") for k in
+            ("fault", "fault_start", "fault_duration", "fault_target")})
+        self.recovery_window = float(node.checked_param(
+            "fault_recovery_window", 4.0, node.is_positive, "must be > 0 s"))
+        self.fault_window = fault_outcome.fault_window(self.faults, self.end_time)
+        # ~fault_only: end the run at the fault's evaluation end (no step, no pull: rostests).
+        self.fault_only = bool(rospy.get_param("~fault_only", False))
+        if self.fault_window is not None:
+            start, end = self.fault_window
+            cap = self.step_time if start < self.step_time else self.end_time
+            self.eval_end = min(end + self.recovery_window, cap)
+            if self.fault_only:
+                self.end_time = self.eval_end + 0.5
+        elif self.fault_only:
+            raise RuntimeError("sim_hover: ~fault_only without a fault")
         self.inputs = STACK_INPUTS + (("rotor_speeds",) if rospy.get_param(
             "~with_estimator", True) else ())
         self.traj_pub = rospy.Publisher("/%s/reference_trajectory" % self.mav,
                                         MultiDOFJointTrajectory, queue_size=1, latch=True)
 
     def plan(self, starts):
+        # With ~fault_only the run ends before the step: the plan steps after its end.
+        step_time = max(self.step_time, self.end_time + 0.5) if self.fault_only else self.step_time
         plan = Plan(starts[self.mav], self.hover_height, self.takeoff_start, self.takeoff_speed,
-                    self.step_time, self.step_size, self.end_time + 1.0)
+                    step_time, self.step_size, max(self.end_time, step_time) + 1.0)
         if not plan.takeoff_start + plan.takeoff_duration <= self.hover_window[0]:
             raise RuntimeError("sim_hover: the climb (%.2f s) does not end before the hover "
                                "window" % plan.takeoff_duration)
@@ -171,6 +192,31 @@ class Driver:
         est_on_t = pbag.resample(t_e, p_e, t)
         self.series = dict(t=t, ref=ref, p=p, est=est_on_t, cmd=c, w=w)
         return dict(truth=(t, ref, p), est=(t_e, ref_e, p_e), w=w, c=c)
+
+    def outcome(self, a):
+        """Fault outcome metrics (docs/faults.md) on ground truth: the planned reference, the
+        floor height = the vehicle's height at t = 0 (it starts on the floor)."""
+        t, ref, p = a["truth"]
+        if self.fault_window is None:
+            return {}
+        m = fault_outcome.outcome(self.fault_window, self.eval_end,
+                                  {self.mav: (t, p, ref, float(p[0, 2]))})
+        # What the fault did, seen in the flight logs (a rostest asserts the fault acted), and
+        # that the logs are complete: the truth throughout, the vehicle's odometry outside the
+        # fault's window (a dropout or lost states leave their gap only inside it).
+        start, end = self.fault_window
+        t_e = a["est"][0]
+        inside = (t_e >= start - 1e-6) & (t_e < end - 1e-6)
+        steps = int(round((end - start) / 0.01))
+        m["fault_odometry_missing"] = float(steps - np.count_nonzero(inside)) if steps else 0.0
+        m["fault_odometry_max_gap_s"] = pbag.max_gap(t_e, start, end) if end > start else 0.0
+        m["fault_true_force_max_N"] = float(np.max(np.linalg.norm(
+            a["w"][(t >= start) & (t <= max(end, start + 0.01))], axis=1)))
+        t0 = self.takeoff_start
+        m["log_truth_max_gap_s"] = pbag.max_gap(t, t0, t[-1])
+        m["log_odometry_max_gap_outside_fault_s"] = max(
+            pbag.max_gap(t_e, t0, start), pbag.max_gap(t_e, end + 0.02, t_e[-1]))
+        return m
 
     def tracking(self, t, ref, p):
         """Hover RMS, step settling and overshoot, steady pull error of one position series."""
@@ -240,6 +286,10 @@ class Driver:
             cols["f%s_true" % ax] = s["w"][:, j]
         outputs.write_csv(os.path.join(self.out_dir, "sim_hover.csv"), cols)
         metrics = self.metrics(analysis)
+        metrics.update(self.outcome(analysis))
+        outputs.write_json(os.path.join(self.out_dir, "fault.json"),
+                           {"fault": fault_outcome.fault_name(self.faults),
+                            "faults": self.faults})
         # Wall clock (a machine figure, left out of the determinism comparison).
         metrics["real_time_factor"] = rtf
         metrics = outputs.drop_non_finite(metrics, TAG)

@@ -15,6 +15,7 @@ import numpy as np
 import rospy
 
 from pfc_scenario import bag as bagtools
+from pfc_scenario import fault_outcome
 from pfc_scenario import outputs
 from pfc_scenario import plots
 from pfc_scenario import stack
@@ -62,7 +63,24 @@ def tilt_deg(msg):
     return [math.degrees(math.acos(max(-1.0, min(1.0, c))))]
 
 
-def analyse(cfg, schedule, bag_path, out_dir, k_z):
+def transport_outcome(faults, recovery_window, schedule, t_grid, truth, desired, P, tensions):
+    """Fault outcome metrics (docs/faults.md) on ground truth: each vehicle against its desired
+    profile (less its own steady offset before the fault), the payload from its resting height
+    at the start, the wires' tensions. Judged up to the fault's end + recovery_window, and no
+    later than the master's path start (the slaves follow the master there, away from their
+    own desired hover)."""
+    window = fault_outcome.fault_window(faults, schedule.end)
+    if window is None:
+        return {}
+    cap = schedule.path_start if window[0] < schedule.path_start else schedule.end
+    eval_end = min(window[1] + recovery_window, cap)
+    vehicles = {n: (t_grid, truth[n][:, :3], desired[n], fault_outcome.VEHICLE_REST_Z)
+                for n in truth}
+    return fault_outcome.outcome(window, eval_end, vehicles, payload=(t_grid, P, float(P[0, 2])),
+                                 tensions=tensions)
+
+
+def analyse(cfg, schedule, bag_path, out_dir, k_z, faults=(), recovery_window=4.0):
     master = cfg["master"]
     slaves = list(cfg["slaves"])
     names = [master] + slaves
@@ -144,6 +162,8 @@ def analyse(cfg, schedule, bag_path, out_dir, k_z):
     metrics["completed"] = 1.0 if completed else 0.0
     metrics["slave_collision_mode"] = 1.0 if collided else 0.0
     metrics["duration_s"] = float(schedule.end - schedule.t0)
+    metrics.update(transport_outcome(faults, recovery_window, schedule, t_grid, truth, desired,
+                                     P, (t_ten, ten)))
 
     # Time series.
     cols = {"t": t_grid - schedule.t0,
@@ -222,7 +242,15 @@ def main():
     if schedule is None:
         return 0
     bags = bagtools.close_flight_logs(bagtools.flight_logs(out_dir, names))
-    metrics = analyse(cfg, schedule, bags, out_dir, k_z)
+    faults = fault_outcome.run_faults(rospy.get_param("~world_config"), {
+        k: rospy.get_param("~" + k, "") for k in
+        ("fault", "fault_start", "fault_duration", "fault_target")})
+    recovery_window = float(rospy.get_param("~fault_recovery_window", 4.0))
+    if not (math.isfinite(recovery_window) and recovery_window > 0.0):
+        raise ValueError("~fault_recovery_window must be > 0 s")
+    metrics = analyse(cfg, schedule, bags, out_dir, k_z, faults, recovery_window)
+    outputs.write_json(os.path.join(out_dir, "fault.json"),
+                       {"fault": fault_outcome.fault_name(faults), "faults": faults})
     outputs.write_and_log_metrics(TAG, out_dir, metrics)
     return 0
 

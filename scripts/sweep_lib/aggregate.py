@@ -49,7 +49,8 @@ def write_csv(results, axes, path):
         w = csv.writer(f)
         w.writerow(cols + metrics)
         for r in results:
-            row = [r["id"], r["scenario"], r["seed"]] + [r["params"].get(a, "") for a in axes]
+            row = [r["id"], r["scenario"], r["seed"]] + [
+                r.get("case") if a == "case" else r["params"].get(a, "") for a in axes]
             row += [r["status"], int(bool(r["success"])), r["returncode"], r["wall_s"], r["note"]]
             row += [r["metrics"].get(m, "") for m in metrics]
             w.writerow(row)
@@ -124,9 +125,54 @@ def plot(results, wanted_metrics, path, max_metrics=4):
     return True
 
 
+def gridlib_case_scenarios(grid, case):
+    from sweep_lib.grid import case_scenarios
+    return case_scenarios(grid, case)
+
+
+OUTCOME_METRICS = ("recovered", "vehicle_crashed", "payload_dropped", "max_deviation_m",
+                   "recovery_time_s")
+
+
+def fault_matrix_markdown(results, plan):
+    """The fault matrix of a grid with `cases` (docs/faults.md): one row per case and scenario
+    (seeds listed apart), the outcome metrics of each run; a run that did not end is named."""
+    grid = plan["grid"]
+    lines = ["| case | scenario | seed | recovered | crashed | payload dropped | max deviation [m] "
+             "| recovery [s] | note |", "|---|---|---:|---|---|---|---:|---:|---|"]
+    by_key = {(r.get("case"), r["scenario"], r["seed"]): r for r in results}
+    for case in grid.get("cases") or {}:
+        for scen in gridlib_case_scenarios(grid, case):
+            for seed in grid["seeds"]:
+                r = by_key.get((case, scen, seed))
+                if r is None:
+                    lines.append("| %s | %s | %s | | | | | | not run |" % (case, scen, seed))
+                    continue
+                m = r["metrics"]
+
+                def yes(name):
+                    v = m.get(name)
+                    return "" if not _numeric(v) else ("yes" if v >= 0.5 else "no")
+
+                def num(name):
+                    v = m.get(name)
+                    return "%.3f" % v if _numeric(v) else ""
+                note = "" if r["status"] == "ok" else "%s: %s" % (r["status"], r["note"])
+                if r["status"] == "ok" and not _numeric(m.get("recovered")):
+                    note = "no fault: no outcome"
+                lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+                    case, scen, seed, yes("recovered"), yes("vehicle_crashed"),
+                    yes("payload_dropped") if scen != "hover" else "n/a", num("max_deviation_m"),
+                    num("recovery_time_s"), note))
+    return "\n".join(lines) + "\n"
+
+
 def aggregate(out, plan):
     results = load_results(out)
-    axes = sorted(plan["grid"]["axes"])
+    if plan["grid"].get("cases"):
+        with open(os.path.join(out, "fault_matrix.md"), "w") as f:
+            f.write(fault_matrix_markdown(results, plan))
+    axes = sorted(plan["grid"]["axes"]) + (["case"] if plan["grid"].get("cases") else [])
     write_csv(results, axes, os.path.join(out, "results.csv"))
     md = summary_markdown(results, len(plan["runs"]), plan["grid"]["metrics"])
     with open(os.path.join(out, "summary.md"), "w") as f:

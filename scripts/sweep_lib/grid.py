@@ -15,6 +15,11 @@ A grid (config/sweeps/*.yaml, docs/sweep.md):
     success: {transport: {completed: {at_least: 1}}}   # per scenario metric bounds
     metrics: [payload_goal_error_m]        # metrics in the table and plot (default: all)
     command: [prog, "{out_dir}", "{seed}", "{args}"]   # instead of roslaunch (tests)
+    cases:                                 # named bundles of launch args, one more axis "case"
+      none: {}
+      dropout_1s: {fault: odometry_dropout, fault_duration: 1.0,
+                   fault_start: {hover: 7.0, transport: 14.0}}   # a value per scenario
+      wire_break: {only: [transport], fault: wire_break}         # runs on these scenarios only
 """
 import hashlib
 import itertools
@@ -34,7 +39,7 @@ AXES = {
     "approach_speed": "approach_speed",
 }
 TOP_KEYS = {"scenarios", "seeds", "axes", "launch_args", "timeout", "jobs", "success", "metrics",
-            "command"}
+            "command", "cases"}
 RESERVED_ARGS = {"out_dir", "seed", "lcm_url", "rviz"}  # the sweep sets these itself
 PLACEHOLDERS = {"scenario", "seed", "out_dir", "run_dir", "args", "lcm_url"}
 
@@ -136,6 +141,7 @@ def validate_grid(raw, source, package_root):
             for v in b.values():
                 if not isinstance(v, (int, float)) or isinstance(v, bool):
                     _fail(source, key, "bounds must be numbers")
+    cases = _cases(raw.get("cases"), source, scenarios, axes, launch_args)
     metrics = raw.get("metrics")
     if metrics is not None:
         metrics = _scalar_list(metrics, source, "metrics")
@@ -162,6 +168,13 @@ def validate_grid(raw, source, package_root):
                     _fail(source, ("axes." if name in axes else "launch_args.") + name,
                           "maps to launch arg '%s', which launch/sim_%s.launch does not declare"
                           % (arg, scen))
+            for case, args in (cases or {}).items():
+                for arg, v in args.items():
+                    applies = scen in v if isinstance(v, dict) else scen in case_scenarios(
+                        {"cases": cases, "scenarios": scenarios}, case)
+                    if arg != "only" and applies and arg not in have:
+                        _fail(source, "cases.%s.%s" % (case, arg),
+                              "is not a launch arg of launch/sim_%s.launch" % scen)
     return {
         "source": os.path.abspath(source) if os.path.exists(str(source)) else str(source),
         "scenarios": [str(s) for s in scenarios],
@@ -173,7 +186,65 @@ def validate_grid(raw, source, package_root):
         "success": success,
         "metrics": metrics,
         "command": command,
+        "cases": cases,
     }
+
+
+def _cases(raw, source, scenarios, axes, launch_args):
+    """cases: name -> {launch arg: value, or {scenario: value}}; None without the key."""
+    if raw is None:
+        return None
+    if not isinstance(raw, dict) or not raw:
+        _fail(source, "cases", "must map a case name -> {launch arg: value}")
+    taken = set(RESERVED_ARGS) | {AXES[a] for a in axes} | set(launch_args)
+    cases = {}
+    for name, args in raw.items():
+        key = "cases.%s" % name
+        if not re.match(r"^[A-Za-z0-9_.]+$", str(name)):
+            _fail(source, key, "a case name is a word ([A-Za-z0-9_.])")
+        args = args or {}
+        if not isinstance(args, dict):
+            _fail(source, key, "must map launch arg -> value")
+        only = args.get("only")
+        if only is not None:
+            if not isinstance(only, list) or not only or any(x not in scenarios for x in only):
+                _fail(source, key + ".only", "must list some of the grid's scenarios")
+        for arg, v in args.items():
+            if arg == "only":
+                continue
+            if arg in taken:
+                _fail(source, "%s.%s" % (key, arg), "is set by the sweep, an axis or launch_args")
+            values = v if isinstance(v, dict) else {s: v for s in scenarios}
+            for scen, x in values.items():
+                if scen not in scenarios:
+                    _fail(source, "%s.%s.%s" % (key, arg, scen), "is not one of the grid's scenarios")
+                if isinstance(x, (dict, list)) or x is None:
+                    _fail(source, "%s.%s" % (key, arg), "must be a number or a word")
+        cases[str(name)] = args
+    return cases
+
+
+def case_scenarios(grid, case):
+    """The scenarios a case runs on (its `only` list, else all of the grid's)."""
+    return list((grid.get("cases") or {}).get(case, {}).get("only") or grid["scenarios"])
+
+
+PACKAGE_ROOT = os.path.dirname(os.path.dirname(os.path.dirname(os.path.abspath(__file__))))
+
+
+def case_arguments(grid, case, scenario):
+    """The launch args of `case` for `scenario` (a per-scenario value picked; absent: unset;
+    "{package}" in a value is the package's folder)."""
+    out = {}
+    for arg, v in (grid.get("cases") or {}).get(case, {}).items():
+        if arg == "only":
+            continue
+        if isinstance(v, dict):
+            if scenario not in v:
+                continue
+            v = v[scenario]
+        out[arg] = v.replace("{package}", PACKAGE_ROOT) if isinstance(v, str) else v
+    return out
 
 
 def _slug(v):
@@ -183,24 +254,35 @@ def _slug(v):
 def plan_runs(grid):
     """Every combination scenario x axes x seed, in a stable order, each with a unique id."""
     names = sorted(grid["axes"])
+    case_names = list(grid.get("cases") or {}) or [None]
     runs = []
     for scen in grid["scenarios"]:
-        for combo in itertools.product(*(grid["axes"][n] for n in names)):
+        for case, combo in itertools.product(case_names,
+                                             itertools.product(*(grid["axes"][n] for n in names))):
             params = dict(zip(names, combo))
+            if case is not None and scen not in case_scenarios(grid, case):
+                continue
             for seed in grid["seeds"]:
                 idx = len(runs)
                 parts = [scen, "s%s" % seed] + ["%s-%s" % (n, _slug(params[n])) for n in names]
+                group = "%s %s" % (scen, " ".join("%s=%s" % (n, params[n]) for n in names))
+                if case is not None:
+                    parts.append("case-%s" % _slug(case))
+                    group = "%s case=%s" % (group.rstrip(), case)
                 runs.append({
                     "index": idx,
                     "id": "%04d_%s" % (idx, "_".join(parts)),
                     "scenario": scen,
                     "seed": seed,
                     "params": params,
-                    "group": "%s %s" % (scen, " ".join("%s=%s" % (n, params[n]) for n in names)),
+                    "case": case,
+                    "group": group,
                 })
     return runs
 
 
 def grid_digest(grid):
     keep = {k: grid[k] for k in ("scenarios", "seeds", "axes", "launch_args", "command")}
+    if grid.get("cases"):
+        keep["cases"] = grid["cases"]  # grids without cases keep their digest
     return hashlib.sha256(json.dumps(keep, sort_keys=True).encode()).hexdigest()[:16]

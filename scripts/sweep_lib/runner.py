@@ -98,9 +98,12 @@ def _fmt(v):
 
 
 def launch_arguments(run, grid, lcm_url, out_dir):
-    from sweep_lib.grid import AXES
+    from sweep_lib.grid import AXES, case_arguments
     args = ["out_dir:=%s" % out_dir, "seed:=%s" % run["seed"], "lcm_url:=%s" % lcm_url, "rviz:=false"]
     args += ["%s:=%s" % (AXES[n], _fmt(v)) for n, v in sorted(run["params"].items())]
+    if run.get("case") is not None:
+        args += ["%s:=%s" % (k, _fmt(v)) for k, v in
+                 sorted(case_arguments(grid, run["case"], run["scenario"]).items())]
     args += ["%s:=%s" % (k, _fmt(v)) for k, v in sorted(grid["launch_args"].items())]
     return args
 

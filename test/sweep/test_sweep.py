@@ -87,6 +87,43 @@ class SweepTest(unittest.TestCase):
                          len(g["axes"]["estimate_source"]))
         self.assertEqual(len({r["id"] for r in runs}), len(runs))
 
+    def test_bad_cases_are_refused(self):
+        self.refused("scenarios: [hover]\ncases: {a: {fault_startt: 1}}\n",
+                     "'cases.a.fault_startt'", "sim_hover.launch")
+        self.refused("scenarios: [hover]\ncases: {a: {seed: 3}}\n", "'cases.a.seed'")
+        self.refused("scenarios: [hover]\ncases: {a: {fault_start: {leash: 1}}}\n",
+                     "'cases.a.fault_start.leash'")
+        self.refused("scenarios: [hover]\ncases: {a: {only: [transport]}}\n", "'cases.a.only'")
+        self.refused("scenarios: [hover]\ncases: {'a b': {}}\n", "'cases.a b'")
+        self.refused("scenarios: [hover]\ncases: []\n", "'cases'")
+
+    def test_the_fault_matrix_grid_plans_each_case_with_its_scenario_values(self):
+        g = gridlib.load_grid(os.path.join(ROOT, "config", "sweeps", "faults.yaml"), ROOT)
+        runs = gridlib.plan_runs(g)
+        only = {c for c, a in g["cases"].items() if a.get("only")}
+        self.assertEqual(len(runs), sum(len(gridlib.case_scenarios(g, c)) for c in g["cases"]))
+        self.assertEqual(len({r["id"] for r in runs}), len(runs))
+        self.assertIn("wire_break", only)
+        self.assertNotIn(("wire_break", "hover"), {(r["case"], r["scenario"]) for r in runs})
+        a = gridlib.case_arguments(g, "odometry_dropout_1s", "hover")
+        b = gridlib.case_arguments(g, "odometry_dropout_1s", "transport")
+        self.assertEqual((a["fault"], a["fault_start"], a["fault_target"]),
+                         ("odometry_dropout", 7.0, "firefly1"))
+        self.assertEqual((b["fault_start"], b["fault_target"]), (10.5, "firefly2"))
+        self.assertNotIn("scenario_config", a)
+        self.assertTrue(os.path.isfile(b["scenario_config"]), b["scenario_config"])
+        self.assertNotIn("only", gridlib.case_arguments(g, "wire_break", "transport"))
+
+    def test_fault_matrix_table_names_each_case_and_a_missing_run(self):
+        plan = {"grid": {"scenarios": ["hover"], "seeds": [1],
+                         "cases": {"gust": {}, "lost": {}}}}
+        results = [{"case": "gust", "scenario": "hover", "seed": 1, "status": "ok", "note": "",
+                    "metrics": {"recovered": 1.0, "vehicle_crashed": 0.0, "payload_dropped": 0.0,
+                                "max_deviation_m": 0.05, "recovery_time_s": 0.5}}]
+        md = agg.fault_matrix_markdown(results, plan)
+        self.assertIn("| gust | hover | 1 | yes | no | n/a | 0.050 | 0.500 |  |", md)
+        self.assertIn("| lost | hover | 1 | | | | | | not run |", md)
+
     # -- the output folder -------------------------------------------------------------------------
     def test_existing_output_folder_is_refused_without_resume_or_force(self):
         out = os.path.join(self.dir, "out")

@@ -1,0 +1,63 @@
+# The fault matrix (docs/faults.md): each fault on the hover and the transport, one seed.
+#   make faults          (= scripts/sweep run config/sweeps/faults.yaml -o out/sweep/faults)
+# writes out/sweep/faults/fault_matrix.md (the table in the README). Faults start in a steady
+# phase: the hover at 7 s (hover window 6-10 s, the step at 12 s), the transport at 10.5 s (the
+# lift hold of config/scenarios/transport_faults.yaml, 8.96-16.96 s). Vehicle faults hit the
+# hover's only vehicle and the transport's slave (firefly2); wire_break the slave's wire.
+scenarios: [hover, transport]
+seeds: [1]
+timeout: 900
+jobs: 1
+cases:
+  none:
+    scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
+  odometry_dropout_1s:
+    scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
+    fault: odometry_dropout
+    fault_start: {hover: 7.0, transport: 10.5}
+    fault_duration: 1.0
+    fault_target: {hover: firefly1, transport: firefly2}
+  lcm_loss_10pct:
+    scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
+    fault: lcm_loss
+    fault_start: {hover: 7.0, transport: 10.5}
+    fault_duration: 2.0
+    fault_magnitude: 0.1
+    fault_target: {hover: firefly1, transport: firefly2}
+  lcm_delay_100ms:
+    scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
+    fault: lcm_delay
+    fault_start: {hover: 7.0, transport: 10.5}
+    fault_duration: 1.0
+    fault_magnitude: 0.1
+    fault_target: {hover: firefly1, transport: firefly2}
+  rotor_80pct:
+    scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
+    fault: rotor_efficiency
+    fault_start: {hover: 7.0, transport: 10.5}
+    fault_magnitude: 0.8
+    fault_target: {hover: firefly1, transport: firefly2}
+  rotor_failure:
+    scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
+    fault: rotor_failure
+    fault_start: {hover: 7.0, transport: 10.5}
+    fault_target: {hover: firefly1, transport: firefly2}
+  gust_3N_1s:
+    scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
+    fault: gust
+    fault_start: {hover: 7.0, transport: 10.5}
+    fault_duration: 1.0
+    fault_magnitude: 3.0
+    fault_target: {hover: firefly1, transport: firefly2}
+  odometry_jump_0.3m:
+    scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
+    fault: odometry_jump
+    fault_start: {hover: 7.0, transport: 10.5}
+    fault_magnitude: 0.3
+    fault_target: {hover: firefly1, transport: firefly2}
+  wire_break:
+    only: [transport]
+    scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
+    fault: wire_break
+    fault_start: {transport: 10.5}
+    fault_target: {transport: wire2}
