@@ -251,6 +251,8 @@ def main():
     metrics = analyse(cfg, schedule, bags, out_dir, k_z, faults, recovery_window)
     outputs.write_json(os.path.join(out_dir, "fault.json"),
                        {"fault": fault_outcome.fault_name(faults), "faults": faults})
+    # Not recovered (recovery_time_s), no predicted altitude loss (a broken wire): left out.
+    metrics = outputs.drop_non_finite(metrics, TAG)
     outputs.write_and_log_metrics(TAG, out_dir, metrics)
     return 0
 

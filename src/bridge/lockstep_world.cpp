@@ -304,8 +304,8 @@ void LockstepWorld::applyCommands() {
 }
 
 /// A vehicle whose state is withheld this step (odometry_dropout, or the state lost by
-/// lcm_loss; never step 0, the start-up handshake) gets nothing (no rotor speeds either: the stack never runs unsynchronised with
-/// the world), and the server does not wait for its answer.
+/// lcm_loss; never step 0, the start-up handshake) gets nothing (no rotor speeds either: the stack
+/// never runs unsynchronised with the world), and the server does not wait for its answer.
 void LockstepWorld::publishVehicles() {
   const int64_t k = static_cast<int64_t>(world_->step());
   for (int i = 0; i < world_->vehicleCount(); ++i) {

@@ -276,12 +276,11 @@ void MujocoWorld::Impl::updateOdometryFaults(double time) {
       v.odometry_jump += f.magnitude * f.direction.normalized();
     if (f.kind == FaultKind::kLcmLoss) {
       const int index = fault_targets_[i];
-      v.link.state_lost = v.link.state_lost ||
-                          linkPacketLost(config_.seed, index, step, LinkDirection::kState,
-                                         f.magnitude);
-      v.link.command_lost = v.link.command_lost ||
-                            linkPacketLost(config_.seed, index, step, LinkDirection::kCommand,
-                                           f.magnitude);
+      v.link.state_lost = v.link.state_lost || linkPacketLost(config_.seed, index, step,
+                                                              LinkDirection::kState, f.magnitude);
+      v.link.command_lost =
+          v.link.command_lost ||
+          linkPacketLost(config_.seed, index, step, LinkDirection::kCommand, f.magnitude);
     }
     if (f.kind == FaultKind::kLcmDelay) v.link.command_delay += f.magnitude;
   }

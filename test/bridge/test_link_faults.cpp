@@ -202,8 +202,7 @@ TEST(LinkFaults, LcmLossLosesExactlyTheSeededPacketsEachWay) {
 }
 
 TEST(LinkFaults, LcmDelayAppliesTheAnswersLateDeterministically) {
-  const std::vector<sim::FaultConfig> faults = {
-      fault(sim::FaultKind::kLcmDelay, 1.0, 1.0, 0.2)};
+  const std::vector<sim::FaultConfig> faults = {fault(sim::FaultKind::kLcmDelay, 1.0, 1.0, 0.2)};
   const Flight a = fly(3, faults);
   const Flight b = fly(3, faults);
   const Flight ideal = fly(3, {});

@@ -29,8 +29,8 @@ std::string faultKindNames();
 
 struct FaultConfig {
   FaultKind kind = FaultKind::kGust;
-  double start = 0.0;      // s, world time
-  double duration = 0.0;   // s; 0 = permanent
+  double start = 0.0;     // s, world time
+  double duration = 0.0;  // s; 0 = permanent
   /// N (gust), fraction (rotor_efficiency, lcm_loss), m (odometry_jump), s (lcm_delay)
   double magnitude = 0.0;
   /// Vehicle name ("" = the first vehicle), or for wire_break the wire's tendon ("" = the
