@@ -125,7 +125,8 @@ class Driver:
             raise RuntimeError("sim_hover: need takeoff_start < hover_window[0] <= step_time")
         self.end_time = self.pull_end + self.end_margin
         # Faults (docs/faults.md): the scene's list and the launch line's one. The outcome is
-        # judged from the fault's start to its end + ~fault_recovery_window, and before the step.
+        # judged from the fault's start to its end + ~fault_recovery_window, and before the step
+        # (less the MPC's preview).
         self.faults = fault_outcome.run_faults(rospy.get_param("~world_config"), {
             k: rospy.get_param("~" + k, "") for k in
             ("fault", "fault_start", "fault_duration", "fault_target")})
@@ -136,7 +137,8 @@ class Driver:
         self.fault_only = bool(rospy.get_param("~fault_only", False))
         if self.fault_window is not None:
             start, end = self.fault_window
-            cap = self.step_time if start < self.step_time else self.end_time
+            cap = (self.step_time - fault_outcome.PREVIEW_MARGIN if start < self.step_time
+                   else self.end_time)
             self.eval_end = min(end + self.recovery_window, cap)
             if self.fault_only:
                 self.end_time = self.eval_end + 0.5

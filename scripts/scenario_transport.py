@@ -67,12 +67,13 @@ def transport_outcome(faults, recovery_window, schedule, t_grid, truth, desired,
     """Fault outcome metrics (docs/faults.md) on ground truth: each vehicle against its desired
     profile (less its own steady offset before the fault), the payload from its resting height
     at the start, the wires' tensions. Judged up to the fault's end + recovery_window, and no
-    later than the master's path start (the slaves follow the master there, away from their
-    own desired hover)."""
+    later than the MPC's preview before the master's path start (the slaves follow the master
+    there, away from their own desired hover)."""
     window = fault_outcome.fault_window(faults, schedule.end)
     if window is None:
         return {}
-    cap = schedule.path_start if window[0] < schedule.path_start else schedule.end
+    cap = (schedule.path_start - fault_outcome.PREVIEW_MARGIN if window[0] < schedule.path_start
+           else schedule.end)
     eval_end = min(window[1] + recovery_window, cap)
     vehicles = {n: (t_grid, truth[n][:, :3], desired[n], fault_outcome.VEHICLE_REST_Z)
                 for n in truth}

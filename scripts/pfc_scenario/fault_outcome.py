@@ -20,6 +20,9 @@ PAYLOAD_IMPACT_SPEED = 0.5  # m/s
 VEHICLE_IMPACT_SPEED = 1.0  # m/s
 RECOVERY_TOLERANCE = 0.1    # m
 BASELINE = 1.0              # s before the fault
+# The MPC previews 2 s of its reference (config/linear_mpc.yaml: 20 x 0.1 s): a judged window
+# ends this long before the scenario's next planned move, or the vehicle is already leaving.
+PREVIEW_MARGIN = 2.5        # s
 GROUND_MARGIN = 0.03        # m above the payload's resting height counts as ground contact
 # A vehicle's body origin within this of its resting height touches the ground (a frame tipped
 # on its side keeps the origin up to an arm's length, 0.215 m, above the floor).
@@ -120,10 +123,10 @@ def deviation(t, p, r, fault_start):
 
 
 def recovery_time(t, dev, fault_end, eval_end):
-    """First time >= fault_end from which dev stays <= RECOVERY_TOLERANCE up to eval_end (with
+    """First time >= fault_end from which dev stays <= RECOVERY_TOLERANCE before eval_end (with
     at least one sample after it), else None."""
     t = np.asarray(t, dtype=float)
-    win = (t >= fault_end) & (t <= eval_end)
+    win = (t >= fault_end) & (t < eval_end)
     if not np.any(win):
         return None
     tw, dw = t[win], np.asarray(dev)[win]
@@ -153,7 +156,7 @@ def outcome(window, eval_end, vehicles, payload=None, tensions=None):
         p = np.asarray(p, dtype=float)
         dev = deviation(t, p, r, start) if window is not None else np.linalg.norm(
             p - np.asarray(r, dtype=float), axis=1)
-        judged = (t >= start) & (t <= eval_end)
+        judged = (t >= start) & (t < eval_end)
         if np.any(judged):
             max_dev = max(max_dev, float(np.nanmax(dev[judged])))
         recovered_at.append(recovery_time(t, dev, max(end, t[0]), eval_end))
