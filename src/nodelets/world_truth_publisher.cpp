@@ -47,6 +47,8 @@ WorldTruthPublisher::WorldTruthPublisher(ros::NodeHandle& nh, const sim::MujocoW
     p.wrench = nh.advertise<geometry_msgs::WrenchStamped>(topic + "/external_wrench", 100);
     p.wrench_instant =
         nh.advertise<geometry_msgs::WrenchStamped>(topic + "/external_wrench_instant", 100);
+    // Up to 10 a control period (1 kHz while in contact): a queue of a few periods.
+    p.contact = nh.advertise<geometry_msgs::WrenchStamped>(topic + "/contact_wrench", 100);
     p.frame = name + "/base_link";
     vehicle_pubs_.push_back(p);
   }
@@ -89,6 +91,7 @@ void WorldTruthPublisher::publish(const sim::MujocoWorld& world) {
     publishWrench(p.wrench, stamp, v.external_wrench);  // mean over the period
     publishWrench(p.wrench_instant, stamp, v.external_wrench_instant);
     publishForceSensor(&p, v.force_sensor);
+    publishContacts(p.contact, v);
     transforms.push_back(transform(stamp, frame_, p.frame, v.state.position, v.state.orientation));
   }
   if (truth.payload.present) {
@@ -115,6 +118,22 @@ void WorldTruthPublisher::publishWrench(const ros::Publisher& pub, const ros::Ti
   tf2::toMsg(w.force, wrench->wrench.force);
   wrench->wrench.torque.z = w.yaw_torque;  // about z_B, as the estimator
   pub.publish(geometry_msgs::WrenchStampedConstPtr(wrench));
+}
+
+void WorldTruthPublisher::publishContacts(const ros::Publisher& pub,
+                                          const sim::VehicleTruth& v) const {
+  // One message per physics step with a non-zero contact force, stamped with that step's time
+  // (1 ms resolution); nothing while out of contact. Only for a subscriber (the recorder).
+  if (!pub || pub.getNumSubscribers() == 0) return;
+  for (int k = 0; k < v.contact_sample_count; ++k) {
+    const sim::ContactSample& c = v.contact_samples[k];
+    if (c.force.isZero(0.0)) continue;
+    geometry_msgs::WrenchStampedPtr msg(new geometry_msgs::WrenchStamped);
+    msg->header.stamp = rosTime(c.time);
+    msg->header.frame_id = frame_;
+    tf2::toMsg(c.force, msg->wrench.force);
+    pub.publish(geometry_msgs::WrenchStampedConstPtr(msg));
+  }
 }
 
 void WorldTruthPublisher::publishForceSensor(VehiclePublishers* p,

@@ -35,6 +35,7 @@ class WorldTruthPublisher {
  private:
   struct VehiclePublishers {
     ros::Publisher odometry, wrench, wrench_instant;  // wrench: period mean; instant: at t_k
+    ros::Publisher contact;                           // per physics step in contact (1 kHz)
     ros::Publisher force_sensor;             // advertised only when the vehicle has the sensor
     std::uint64_t force_sensor_samples = 0;  // the reading's sample count last published
     std::string frame;
@@ -43,6 +44,7 @@ class WorldTruthPublisher {
                      const model::ExternalWrench& w) const;
   void publishTensions(const ros::Publisher& pub, const sim::GroundTruth& truth,
                        bool instant) const;
+  void publishContacts(const ros::Publisher& pub, const sim::VehicleTruth& v) const;
   void publishForceSensor(VehiclePublishers* p, const sim::ForceSensorReading& reading) const;
   void publishMarkers(const sim::MujocoWorld& world, const ros::Time& stamp);
 

@@ -24,6 +24,8 @@ namespace {
 
 constexpr double kPhysicsPeriod = 0.001;
 constexpr int kStepsPerControl = 10;
+static_assert(kStepsPerControl == kPhysicsStepsPerControlPeriod,
+              "the truth's per-step contact samples hold one control period");
 
 // Noise stream ids: one per consumer, so that adding a vehicle changes no other stream.
 constexpr std::uint64_t kEstimatorStream = 1000;
@@ -83,6 +85,9 @@ struct Vehicle {
   // external force (world) and torque (body).
   Eigen::Vector3d force_sum = Eigen::Vector3d::Zero();
   Eigen::Vector3d torque_sum = Eigen::Vector3d::Zero();
+  // Contact force of each physics step of this control period (the truth's 1 kHz contacts).
+  std::array<ContactSample, kPhysicsStepsPerControlPeriod> contact_samples{};
+  int contact_sample_count = 0;
 };
 
 struct Actor {
@@ -145,7 +150,8 @@ class MujocoWorld::Impl {
   void updateForceSensors(double time);
   void sampleRotorSpeeds(Vehicle& v, double time);
   void physicsStep();
-  void accumulateTruth();
+  void accumulateTruth(double step_time);
+  ContactSample contactOn(const Vehicle& v, double step_time) const;
   double wireTension(int tendon) const;
   void refreshOutputs(int steps_in_period);
   void countWarnings();
@@ -624,7 +630,7 @@ void MujocoWorld::Impl::physicsStep() {
   }
   mj_step2(model_, data_);
   checkDivergence();
-  accumulateTruth();
+  accumulateTruth(time);
   updateForceSensors(data_->time);
   for (Vehicle& v : vehicles_) {
     v.estimator.record(readState(v), data_->time);
@@ -769,7 +775,7 @@ void MujocoWorld::Impl::updateForceSensors(double time) {
   }
 }
 
-void MujocoWorld::Impl::accumulateTruth() {
+void MujocoWorld::Impl::accumulateTruth(double step_time) {
   // Right after mj_step2, qfrc_constraint and efc_force are the ones its forward part solved
   // and its Euler update integrated (at the state before the update; qfrc_passive is from
   // mj_step1 at that state, wind is what this step put into xfrc_applied). Summed here, they
@@ -781,11 +787,38 @@ void MujocoWorld::Impl::accumulateTruth() {
     v.force_sum +=
         Eigen::Vector3d(c[0] + p[0] + a[0], c[1] + p[1] + a[1], c[2] + p[2] + a[2]) + v.wind;
     v.torque_sum += Eigen::Vector3d(c[3] + p[3] + a[3], c[4] + p[4] + a[4], c[5] + p[5] + a[5]);
+    if (v.contact_sample_count < kStepsPerControl) {
+      v.contact_samples[v.contact_sample_count++] = contactOn(v, step_time);
+    }
   }
   for (std::size_t w = 0; w < wires_.size(); ++w) {
     if (wires_[w].stiffness <= 0.0) wires_[w].tension = wireTension(wires_[w].tendon);
     tension_sums_[w] += wires_[w].tension;
   }
+}
+
+ContactSample MujocoWorld::Impl::contactOn(const Vehicle& v, double step_time) const {
+  // data_->contact is this step's collision (mj_step1) and efc_force its solve (mj_step2).
+  // MuJoCo's contact frame: row 0 the normal from geom1 to geom2, rows 1-2 the tangents; the
+  // force in it acts on geom2 (and its opposite on geom1).
+  ContactSample sample;
+  sample.time = step_time;
+  for (int i = 0; i < data_->ncon; ++i) {
+    const mjContact& con = data_->contact[i];
+    if (con.efc_address < 0) continue;  // excluded: no constraint, no force
+    const bool on1 = model_->geom_bodyid[con.geom1] == v.body;
+    const bool on2 = model_->geom_bodyid[con.geom2] == v.body;
+    if (on1 == on2) continue;  // not the vehicle's, or between its own geoms
+    std::array<mjtNum, 6> f{};
+    mj_contactForce(model_, data_, i, f.data());
+    Eigen::Vector3d world = Eigen::Vector3d::Zero();
+    for (int r = 0; r < 3; ++r) {
+      world += f[r] * Eigen::Vector3d(con.frame[3 * r], con.frame[3 * r + 1], con.frame[3 * r + 2]);
+    }
+    sample.force += on2 ? world : Eigen::Vector3d(-world);
+    ++sample.contacts;
+  }
+  return sample;
 }
 
 double MujocoWorld::Impl::wireTension(int tendon) const {
@@ -848,6 +881,8 @@ void MujocoWorld::Impl::refreshOutputs(int steps_in_period) {
       t.external_torque_body = t.external_torque_body_instant;
     }
     t.external_wrench.yaw_torque = t.external_torque_body.z();
+    t.contact_samples = v.contact_samples;
+    t.contact_sample_count = v.contact_sample_count;
     t.rotor_speeds = v.motors.speeds();
     t.rotor_speed_setpoints = v.autopilot.rotorSpeedSetpoints();
     t.mode = v.autopilot.mode();
@@ -909,6 +944,7 @@ void MujocoWorld::Impl::stepControlPeriod() {
   for (Vehicle& v : vehicles_) {
     v.force_sum.setZero();
     v.torque_sum.setZero();
+    v.contact_sample_count = 0;
   }
   std::fill(tension_sums_.begin(), tension_sums_.end(), 0.0);
   for (int i = 0; i < kStepsPerControl; ++i) physicsStep();

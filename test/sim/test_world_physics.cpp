@@ -1,6 +1,7 @@
 // Ground truth of the world against physics we know: a hanging weight's wire tension, the
-// external wrench on a vehicle held by a wire (recomputed from the wire's geometry), wind, and
-// the wall's peak reaction at a 1.2 m/s impact.
+// external wrench on a vehicle held by a wire (recomputed from the wire's geometry), wind, the
+// wall's contact against the material it was derived from (restitution and peak force of a
+// measured impact), the 1 kHz contact samples, and the wall's reaction in flight.
 
 #include <gtest/gtest.h>
 #include <mujoco/mujoco.h>
@@ -121,36 +122,149 @@ TEST(WorldPhysics, WindIsPartOfTheExternalWrench) {
   EXPECT_NEAR(world.groundTruth().vehicles[0].state.velocity.x(), 0.11 * 0.8 / 1.53, 0.01);
 }
 
-// Wall at y = -1.94: fly at 1.2 m/s into it (test-only velocity controller, mocap-like
-// estimate) and record the peak reaction. Paper: about 34.5 N.
-double wallPeakForce(std::uint64_t seed, double speed) {
+// The wall's contact (sim/models/wall.xml) as derived from the material: a Kelvin-Voigt
+// spring-damper per kg, solref = (-K/m, -B/m), that releases when its force reaches 0.
+// Dimensionless solution (docs/scenarios.md): restitution 0.44 at zeta = 0.311 and a peak of
+// v * sqrt(K/m) * m * 0.816.
+constexpr double kWallStiffnessPerKg = 484.4;  // 1/s^2, solref[0] = -K/m
+constexpr double kWallPeakFactor = 0.8158;     // f(zeta = 0.311)
+
+double predictedWallPeak(double speed, double mass) {
+  return speed * std::sqrt(kWallStiffnessPerKg) * mass * kWallPeakFactor;
+}
+
+// Sum of the contact forces on `body` (world frame, MuJoCo's frame: force on geom2).
+Eigen::Vector3d contactForceOn(const mjModel* m, const mjData* d, int body) {
+  Eigen::Vector3d total = Eigen::Vector3d::Zero();
+  for (int i = 0; i < d->ncon; ++i) {
+    const mjContact& c = d->contact[i];
+    const bool on1 = m->geom_bodyid[c.geom1] == body;
+    const bool on2 = m->geom_bodyid[c.geom2] == body;
+    if (c.efc_address < 0 || on1 == on2) continue;
+    mjtNum f[6];
+    mj_contactForce(m, d, i, f);
+    Eigen::Vector3d w = Eigen::Vector3d::Zero();
+    for (int r = 0; r < 3; ++r) {
+      w += f[r] * Eigen::Vector3d(c.frame[3 * r], c.frame[3 * r + 1], c.frame[3 * r + 2]);
+    }
+    total += on2 ? w : Eigen::Vector3d(-w);
+  }
+  return total;
+}
+
+// The measured multirotor-wall impact the wall stands for (docs/scenarios.md): a free Firefly
+// body (1.53 kg, no gravity, no rotors) thrown at the wall at 0.91 m/s leaves at 0.44 x that
+// speed, and the peak normal force is the 25 N the contact was derived from.
+TEST(WorldPhysics, WallContactMatchesTheMaterialItWasDerivedFrom) {
+  char error[1000] = "";
+  mjModel* m =
+      mj_loadXML(testing::sourcePath("sim/models/wall.xml").c_str(), nullptr, error, sizeof(error));
+  ASSERT_NE(m, nullptr) << error;
+  m->opt.gravity[2] = 0.0;
+  mjData* d = mj_makeData(m);
+  const int body = mj_name2id(m, mjOBJ_BODY, "firefly1");
+  ASSERT_GE(body, 0);
+  const double mass = m->body_subtreemass[body];
+  EXPECT_NEAR(mass, 1.53, 1e-9);  // the mass the wall was derived with
+  const int dof = m->jnt_dofadr[m->body_jntadr[body]];
+  const int qpos = m->jnt_qposadr[m->body_jntadr[body]];
+  d->qpos[qpos + 1] = -1.94 + 0.33 + 0.02;  // 2 cm from the wall (guard radius 0.33 m)
+  const double v_in = 0.91;
+  d->qvel[dof + 1] = -v_in;
+  double peak = 0.0;
+  double onset = -1.0;
+  double release = -1.0;
+  for (int k = 0; k < 1000 && release < 0.0; ++k) {
+    const double t = d->time;
+    mj_step(m, d);
+    const Eigen::Vector3d f = contactForceOn(m, d, body);
+    if (f.norm() > 0.0 && onset < 0.0) onset = t;
+    if (onset >= 0.0 && f.norm() == 0.0 && d->qvel[dof + 1] > 0.0) release = t;
+    peak = std::max(peak, f.norm());
+    if (onset >= 0.0) EXPECT_GE(f.y(), 0.0) << "the wall only pushes (+y), t = " << t;
+  }
+  ASSERT_GT(onset, 0.0) << "the body must reach the wall";
+  ASSERT_GT(release, onset) << "... and leave it";
+  const double v_out = d->qvel[dof + 1];
+  RecordProperty("restitution", std::to_string(v_out / v_in));
+  RecordProperty("peak_N", std::to_string(peak));
+  RecordProperty("contact_s", std::to_string(release - onset));
+  EXPECT_NEAR(v_out / v_in, 0.44, 0.1);
+  EXPECT_NEAR(peak, 25.0, 0.2 * 25.0);
+  EXPECT_NEAR(peak, predictedWallPeak(v_in, mass), 0.2 * predictedWallPeak(v_in, mass));
+  // Contact time of the spring-damper: 2.64 / sqrt(K/m) = 0.120 s.
+  EXPECT_NEAR(release - onset, 2.64 / std::sqrt(kWallStiffnessPerKg), 0.015);
+  mj_deleteData(d);
+  mj_deleteModel(m);
+}
+
+// Wall at y = -1.94: fly at `speed` into it (test-only velocity controller, mocap-like
+// estimate) and record the peak reaction (period means) and the speed at the onset. Checks on
+// the way that the world's 1 kHz contact samples are the period's physics steps, in order, and
+// that their mean is the period's external wrench (the wall is the only external force here).
+struct WallImpact {
+  double peak = 0.0;                      // N, largest period-mean |F|
+  double peak_1khz = 0.0;                 // N, largest per-step contact |F|
+  double impact_speed = 0.0;              // m/s toward the wall at the first contact period
+  double onset = -1.0;                    // s, first physics step with a contact force
+  double first_period_with_force = -1.0;  // s, t_k of the first period with a mean |F| > 0
+  double mass = 0.0;                      // kg, the simulated vehicle's
+};
+
+WallImpact flyIntoWall(std::uint64_t seed, double speed) {
   WorldConfig config = sceneConfig("wall.yaml");
   config.seed = seed;
   MujocoWorld world(config);
   SimplePositionController controller(world.nominalParameters().totalMass());
-  double peak = 0.0;
-  double impact_speed = 0.0;
+  WallImpact r;
+  r.mass = world.trueParameters(0).totalMass();
   for (int k = 0; k < 400; ++k) {
     const StateEstimate& est = world.stateEstimate(0);
     const AttitudeThrustCommand c = controller.command(
         est, Eigen::Vector3d(0.0, est.position.y(), 1.0), Eigen::Vector3d(0.0, -speed, 0.0));
     world.setCommand(0, c, est.stamp);
     const double vy_before = world.groundTruth().vehicles[0].state.velocity.y();
+    const double t_before = world.time();
     world.stepControlPeriod();
     const VehicleTruth& v = world.groundTruth().vehicles[0];
-    if (v.external_wrench.force.norm() > 0.0 && impact_speed == 0.0) impact_speed = -vy_before;
-    peak = std::max(peak, v.external_wrench.force.norm());
+    EXPECT_EQ(v.contact_sample_count, kPhysicsStepsPerControlPeriod);
+    Eigen::Vector3d sum = Eigen::Vector3d::Zero();
+    for (int j = 0; j < v.contact_sample_count; ++j) {
+      const ContactSample& s = v.contact_samples[j];
+      EXPECT_NEAR(s.time, t_before + 0.001 * j, 1e-9) << "step " << k;
+      sum += s.force;
+      if (s.force.norm() > 0.0 && r.onset < 0.0) r.onset = s.time;
+      r.peak_1khz = std::max(r.peak_1khz, s.force.norm());
+    }
+    EXPECT_NEAR((sum / kPhysicsStepsPerControlPeriod - v.external_wrench.force).norm(), 0.0, 1e-6)
+        << "step " << k;
+    if (v.external_wrench.force.norm() > 0.0 && r.impact_speed == 0.0) {
+      r.impact_speed = -vy_before;
+      r.first_period_with_force = world.time();
+    }
+    r.peak = std::max(r.peak, v.external_wrench.force.norm());
   }
-  EXPECT_NEAR(impact_speed, speed, 0.1 * speed) << "the vehicle must hit at the test speed";
-  return peak;
+  EXPECT_NEAR(r.impact_speed, speed, 0.1 * speed) << "the vehicle must hit at the test speed";
+  return r;
 }
 
+// The paper's 34.5 N at 1.2 m/s is an outcome: the derived contact predicts it from the speed
+// and the mass; the test controller also pushes on into the wall (up to 4 m/s^2), hence 20 %.
 TEST(WorldPhysics, WallPeakReactionAtImpactSpeed) {
-  const double peak = wallPeakForce(1, 1.2);
-  EXPECT_NEAR(peak, 34.5, 0.2 * 34.5);
+  const WallImpact fast = flyIntoWall(1, 1.2);
+  const double predicted = predictedWallPeak(fast.impact_speed, fast.mass);
+  RecordProperty("peak_1khz_N", std::to_string(fast.peak_1khz));
+  RecordProperty("peak_period_mean_N", std::to_string(fast.peak));
+  RecordProperty("predicted_N", std::to_string(predicted));
+  RecordProperty("impact_speed_mps", std::to_string(fast.impact_speed));
+  EXPECT_NEAR(fast.peak_1khz, predicted, 0.2 * predicted);
+  EXPECT_LE(fast.peak, fast.peak_1khz + 1e-9);  // a period mean never exceeds its steps
+  // The 1 kHz onset lies in the first period whose mean shows the contact.
+  EXPECT_GT(fast.onset, fast.first_period_with_force - 0.010 - 1e-9);
+  EXPECT_LT(fast.onset, fast.first_period_with_force);
   // Physics, not a constant: a slower impact gives a proportionally smaller peak.
-  const double slow = wallPeakForce(1, 0.6);
-  EXPECT_LT(slow, 0.7 * peak);
+  const WallImpact slow = flyIntoWall(1, 0.6);
+  EXPECT_LT(slow.peak_1khz, 0.7 * fast.peak_1khz);
 }
 
 // A weight drops 2 cm onto a wire under a hovering vehicle, bounces and then hangs. The wire

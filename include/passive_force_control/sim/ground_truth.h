@@ -2,6 +2,7 @@
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
+#include <array>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -31,6 +32,18 @@ struct ForceSensorReading {
   Eigen::Vector3d true_force = Eigen::Vector3d::Zero();  // N, body axes, at `stamp`, unfiltered
 };
 
+/// Physics steps per control period (the world steps at 1 kHz, the control runs at 100 Hz).
+inline constexpr int kPhysicsStepsPerControlPeriod = 10;
+
+/// The contact force on a vehicle in one physics step: every contact of one of its geoms with
+/// another body's geom (a wall, the floor, a payload), summed, as MuJoCo's solver applied it
+/// in that step.
+struct ContactSample {
+  double time = 0.0;  // s, world time at the start of the step (the state the force acted on)
+  Eigen::Vector3d force = Eigen::Vector3d::Zero();  // N, world frame, on the vehicle
+  int contacts = 0;                                 // active contact points in the step
+};
+
 /// True state of one vehicle (body origin = centre of mass) and the true external wrench on it.
 struct VehicleTruth {
   std::string name;
@@ -48,6 +61,11 @@ struct VehicleTruth {
   /// with the state and the geometry at t_k, but it samples any chatter.
   model::ExternalWrench external_wrench_instant;
   Eigen::Vector3d external_torque_body_instant = Eigen::Vector3d::Zero();
+  /// The contact force of every physics step of the last control period, in step order
+  /// (contact_sample_count of them; 0 before the first period): a contact's onset at 1 kHz.
+  /// Part of external_wrench, which also holds wires, wind and passive forces.
+  std::array<ContactSample, kPhysicsStepsPerControlPeriod> contact_samples{};
+  int contact_sample_count = 0;
   model::RotorVector rotor_speeds = model::RotorVector::Zero();           // rad/s, true
   model::RotorVector rotor_speed_setpoints = model::RotorVector::Zero();  // from the mixer
   AutopilotMode mode = AutopilotMode::kNormal;
