@@ -41,7 +41,8 @@ admittance:
     enabled: true
     # N, |F - offset|, one value for every scenario: above the landing press (estimate <= 11.2 N
     # while engaged, 0.5 m/s touchdown) and the leash (<= 6.4 N), below what the estimate of a
-    # 1.2 m/s wall impact reaches within 40 ms (14 N; 17.7 N peak), measured (docs/scenarios.md).
+    # 1.2 m/s wall impact reaches within 40 ms (14 N; 17.7 N peak; measured with the former wall,
+    # docs/control_design.md; now 15.3 N 23 ms after the contact, docs/scenarios.md).
     force_threshold: 13.0
     safe_mode: retreat           # retreat along the force, or 'fixed' (safe_position)
     retreat_distance: 0.8        # m

@@ -4,14 +4,17 @@
      FSM has engaged by then; the judge checks it) the vehicle flies at approach_speed toward the
      wall at y = -1.94 m; the impact drives the estimated |F| past the FSM's collision threshold
      and the FSM switches to its pre-stored safe position. Ends by itself; writes
-     OUT_DIR/metrics.json (detection_latency_s, peak_force_N, safe_retreat_m, ...),
-     OUT_DIR/wall_collision.csv, .png and the flight logs world.bag, MAV.bag it measured them
-     from. The whole input is planned on sim time and sent before the world steps.
+     OUT_DIR/metrics.json (detection_latency_s: 1 kHz contact onset to the MPC's receipt of
+     the safe reference; peak_force_N, safe_retreat_m, ...), OUT_DIR/wall_collision.csv, .png,
+     wall_contact_1khz.csv and the flight logs world.bag (with the 1 kHz contact_wrench),
+     MAV.bag it measured them from. The whole input is planned on sim time and sent before the world steps.
        roslaunch passive_force_control sim_wall_collision.launch out_dir:=/tmp/wall seed:=3 -->
 <launch>
   <arg name="out_dir" default="$(find passive_force_control)/out/wall_collision"/>
   <arg name="seed" default="1"/>
   <arg name="estimator" default="mocap" doc="state estimate stand-in: mocap (paper) or vi"/>
+  <arg name="estimator_tuning" default="$(eval 'mocap_impact' if arg('estimator') == 'mocap' else 'none')"
+       doc="extra ForceEstimator overlay (config/estimator/NAME.yaml): the impact-detection bandwidth on mocap; none: the common tuning of every other scenario"/>
   <arg name="rviz" default="false"/>
   <arg name="real_time_factor" default="$(eval 1.0 if arg('rviz') else 0.0)"
        doc="lockstep pacing: results do not depend on it; 0 = as fast as the whole-chain lockstep allows"/>
@@ -42,7 +45,8 @@
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="record_bag" value="$(arg out_dir)/world.bag"/>
     <arg name="record_topics" value="/ground_truth/$(arg mav_name)/odometry:nav_msgs/Odometry
-      /ground_truth/$(arg mav_name)/external_wrench:geometry_msgs/WrenchStamped"/>
+      /ground_truth/$(arg mav_name)/external_wrench:geometry_msgs/WrenchStamped
+      /ground_truth/$(arg mav_name)/contact_wrench:geometry_msgs/WrenchStamped"/>
   </include>
 
   <include file="$(find passive_force_control)/launch/vehicle.launch">
@@ -51,6 +55,7 @@
          the one collision block of config/admittance.yaml. -->
     <arg name="role" value="master"/>
     <arg name="estimator" value="$(arg estimator)"/>
+    <arg name="estimator_tuning" value="$(arg estimator_tuning)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
     <arg name="record_bag" value="$(arg out_dir)/$(arg mav_name).bag"/>
     <arg name="wait_for_first_reference" value="true"/>
@@ -59,6 +64,9 @@
   <node pkg="passive_force_control" type="scenario_wall_collision.py" name="wall_collision_driver"
         output="screen" required="$(arg shutdown_at_end)">
     <rosparam command="load" file="$(arg scenario_config)"/>
+    <!-- Only for the plot (the threshold line); the FSM reads its own copy. -->
+    <rosparam command="load" file="$(find passive_force_control)/config/admittance.yaml"
+              ns="admittance_config"/>
     <param name="approach_speed" value="$(arg approach_speed)"/>
     <param name="out_dir" value="$(arg out_dir)"/>
     <param name="mav_name" value="$(arg mav_name)"/>

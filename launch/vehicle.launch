@@ -15,7 +15,9 @@
   <arg name="markers" default="true" doc="VehicleMarkers nodelet: rviz markers on `markers` (idle without a listener)"/>
   <arg name="config_dir" default="$(find passive_force_control)/config"/>
   <arg name="admittance_config" value="$(arg config_dir)/admittance.yaml $(arg config_dir)/admittance/$(arg role).yaml"/>
-  <arg name="estimator_config" value="$(arg config_dir)/force_estimator.yaml $(arg config_dir)/estimator/$(arg estimator).yaml"/>
+  <arg name="estimator_tuning" default="" doc="an extra ForceEstimator overlay after the sensor's, config/estimator/NAME.yaml (sim_wall_collision: mocap_impact); empty or none (every other scenario): no extra overlay"/>
+  <arg name="estimator_tuning_config" value="$(eval '' if arg('estimator_tuning') in ('', 'none') else arg('config_dir') + '/estimator/' + arg('estimator_tuning') + '.yaml')"/>
+  <arg name="estimator_config" value="$(arg config_dir)/force_estimator.yaml $(arg config_dir)/estimator/$(arg estimator).yaml $(arg estimator_tuning_config)"/>
   <arg name="mpc_config" value="$(arg config_dir)/linear_mpc.yaml"/>
   <arg name="mpc_disturbance_source" default="" doc="expert comparison knob (sim_hover): none | observer | external_wrench; empty (every scenario): the YAML's"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>

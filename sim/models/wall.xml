@@ -3,8 +3,9 @@
      these parameters decide) stands for a Firefly's polymer prop guard ring hitting a rigid,
      rigidly mounted wall (concrete or plasterboard on studs): the guard's compliance is the
      spring, its material losses the damper. A linear spring-damper derived from a measured
-     multirotor-wall impact (restitution 0.44 at 0.91 m/s, peak normal force 25 N), with the
-     Firefly's 1.53 kg (docs/scenarios.md, "The wall's contact from a material"):
+     multirotor-wall impact (Kumar et al., ACC 2025: restitution 0.44 at 0.91 m/s, peak normal
+     force >= 25 N), with the Firefly's 1.53 kg (docs/scenarios.md, "The wall's contact from a
+     material"):
        zeta = 0.311 (restitution of a Kelvin-Voigt contact that releases when its force is 0),
        K = 741.2 N/m, B = 20.94 N s/m; per kg (MuJoCo's direct solref is an acceleration law,
        aref = -K/m r - B/m v): solref = "-484.4 -13.69".

@@ -181,7 +181,9 @@ TEST(WorldPhysics, WallContactMatchesTheMaterialItWasDerivedFrom) {
     if (f.norm() > 0.0 && onset < 0.0) onset = t;
     if (onset >= 0.0 && f.norm() == 0.0 && d->qvel[dof + 1] > 0.0) release = t;
     peak = std::max(peak, f.norm());
-    if (onset >= 0.0) EXPECT_GE(f.y(), 0.0) << "the wall only pushes (+y), t = " << t;
+    if (onset >= 0.0) {
+      EXPECT_GE(f.y(), 0.0) << "the wall only pushes (+y), t = " << t;
+    }
   }
   ASSERT_GT(onset, 0.0) << "the body must reach the wall";
   ASSERT_GT(release, onset) << "... and leave it";
