@@ -7,7 +7,9 @@
      OUT_DIR/metrics.json (detection_latency_s: 1 kHz contact onset to the MPC's receipt of
      the safe reference; peak_force_N, safe_retreat_m, ...), OUT_DIR/wall_collision.csv, .png,
      wall_contact_1khz.csv and the flight logs world.bag (with the 1 kHz contact_wrench),
-     MAV.bag it measured them from. The whole input is planned on sim time and sent before the world steps.
+     MAV.bag it measured them from. The whole input is planned on sim time and sent before the
+     world steps. On mocap the ForceEstimator gets the impact-detection overlay
+     config/estimator/mocap_impact.yaml (estimator_tuning; docs/scenarios.md, "Detection latency").
        roslaunch passive_force_control sim_wall_collision.launch out_dir:=/tmp/wall seed:=3 -->
 <launch>
   <arg name="out_dir" default="$(find passive_force_control)/out/wall_collision"/>
