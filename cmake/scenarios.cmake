@@ -48,6 +48,11 @@ if(CATKIN_ENABLE_TESTING)
     add_rostest(test/sim_transport_n.test DEPENDENCIES ${PFC_SCENARIO_NODELETS} pfc_flight_recorder_nodelet)
     set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_sim_transport_n.test
       PROPERTIES RUN_SERIAL TRUE)
+    # A refused configuration ends a scenario launch at once, non-zero, naming the key.
+    add_test(NAME pfc_refused_launch
+      COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/launch/check_refused_launch.py
+              --build ${CMAKE_BINARY_DIR})
+    set_tests_properties(pfc_refused_launch PROPERTIES TIMEOUT 300)
     # Bit for bit: a short transport three times (seed 5, seed 5 on a loaded machine, seed 6).
     add_test(NAME pfc_determinism_transport
       COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/determinism/check_determinism.py

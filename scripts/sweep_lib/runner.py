@@ -60,25 +60,12 @@ def isolation(slot, use_netns, lcm_port_base=LCM_PORT_BASE):
     return master, "udpm://%s:%d?ttl=0" % (LCM_GROUP, lcm_port)
 
 
-# The run's own master is started before roslaunch, which then waits for it (--wait): a
-# master that roslaunch starts itself must answer within 10 s of wall time, which a loaded
-# machine misses ("could not contact master"), failing a run that has not begun. rosout as
-# roslaunch would start it with its core.
-_WITH_OWN_MASTER = (
-    'set +u; source "$1"; port=$2; shift 2; '
-    'rosmaster --core -p "$port" >/dev/null 2>&1 & master=$!; '
-    'trap \'kill -TERM $master $rosout 2>/dev/null; wait\' EXIT; '
-    'rosrun rosout rosout __name:=rosout >/dev/null 2>&1 & rosout=$!; '
-    '"$@"')
-
-
 def roslaunch_command(build, master_port, launch, args):
-    """roslaunch of passive_force_control's `launch` with its own master on `master_port`
-    (started first, then waited for), in the devel space of the catkin folder `build`."""
+    """roslaunch of passive_force_control's `launch` with its own master on `master_port`, in
+    the devel space of the catkin folder `build`."""
     setup = os.path.join(build, "devel", "setup.bash")
-    inner = ["roslaunch", "--wait", "-p", str(master_port), "passive_force_control",
-             launch] + list(args)
-    return ["bash", "-c", _WITH_OWN_MASTER, "sweep", setup, str(master_port)] + inner
+    inner = ["roslaunch", "-p", str(master_port), "passive_force_control", launch] + list(args)
+    return ["bash", "-c", "set +u; source %s; exec \"$@\"" % shlex.quote(setup), "sweep"] + inner
 
 
 def isolated_command(cmd, use_netns):

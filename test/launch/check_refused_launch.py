@@ -2,7 +2,7 @@
 """A refused configuration ends a scenario launch at once, non-zero, with the reason.
 
 Runs scripts/pfc_launch of sim_leash.launch with a copy of config/ whose admittance.yaml lacks
-`admittance.axes.x.virtual_mass` (a key without a default), under its own ROS master (started first, as the sweep does), and
+`admittance.axes.x.virtual_mass` (a key without a default), under its own ROS master (roslaunch -p), and
 requires: exit code != 0, a FATAL line of the driver naming the refusing component and the
 missing key, and the launch over before the hang guard (a hang is the failure this catches).
 
@@ -53,10 +53,8 @@ def main():
         for k in ("ROS_PACKAGE_PATH", "CMAKE_PREFIX_PATH"):
             env.pop(k, None)
         setup = os.path.join(os.path.abspath(a.build), "devel", "setup.bash")
-        script = ('set +u; source "$1"; shift; rosmaster --core -p %d >/dev/null 2>&1 & m=$!; '
-                  "trap 'kill -TERM $m 2>/dev/null; wait' EXIT; \"$@\"" % port)
-        cmd = ["bash", "-c", script, "refused", setup,
-               os.path.join(ROOT, "scripts", "pfc_launch"), "--wait", "-p", str(port),
+        cmd = ["bash", "-c", 'set +u; source "$1"; shift; exec "$@"', "refused", setup,
+               os.path.join(ROOT, "scripts", "pfc_launch"), "-p", str(port),
                "passive_force_control", "sim_leash.launch", "config_dir:=" + config,
                "out_dir:=" + os.path.join(tmp, "out"),
                "lcm_url:=udpm://239.255.76.67:7693?ttl=0"]
@@ -86,7 +84,10 @@ def main():
             failures.append("pfc_launch exited 0")
         if not fatal:
             failures.append("no FATAL line of the driver")
-        elif MISSING_KEY not in fatal[0] or "AdmittanceController" not in fatal[0]:
+        # Both components that read the admittance files refuse them (the MPC predicts the
+        # admittance reference); the driver names the first refusal it hears.
+        elif MISSING_KEY not in fatal[0] or not any(
+                c in fatal[0] for c in ("/admittance_controller", "/linear_mpc")):
             failures.append("the FATAL line does not name the component and key: %s" % fatal[0])
         if failures:
             sys.stdout.write(out[-6000:])
