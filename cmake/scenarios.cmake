@@ -10,6 +10,8 @@ foreach(scenario ${PFC_SCENARIO_NAMES})
 endforeach()
 catkin_install_python(PROGRAMS ${PFC_SCENARIO_PROGRAMS}
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+# roslaunch with the exit code of a required process that died (scripts/pfc_launch --help).
+install(PROGRAMS scripts/pfc_launch DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # The checker's rules on bad bounds and metrics, without ROS; the closed-loop rostests need the
 # world and the whole vehicle stack.
