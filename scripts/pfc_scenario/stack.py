@@ -108,8 +108,10 @@ def wait_for_component_diagnostics(mav, timeout=120.0):
     deadline = time.monotonic() + timeout
     while not rospy.is_shutdown():
         refusals.check()
-        heard = {name.split(":", 1)[0] for name in list(refusals.heard)}
-        missing = [n for n in expected if n not in heard]
+        # diagnostic_updater names a status "<node>: <task>", the node without its leading
+        # slash (e.g. "firefly1/linear_mpc: ...").
+        heard = {name.split(":", 1)[0].strip().lstrip("/") for name in list(refusals.heard)}
+        missing = [n for n in expected if n.lstrip("/") not in heard]
         if not missing:
             return
         if time.monotonic() > deadline:
