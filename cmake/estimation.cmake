@@ -58,6 +58,12 @@ install(TARGETS pfc_force_estimator_nodelet
 pfc_add_rostest_gtest(test_force_estimator_rostest test/force_estimator.test
   SOURCES test/estimation/force_estimator_rostest_node.cpp
   LIBRARIES pfc_test_synthetic_flight)
+# It compares the nodelet with the core library fed the same messages: on a machine loaded by
+# other tests the nodelet's inputs can interleave otherwise (seen at load 20+), so it runs alone.
+if(TARGET test_force_estimator_rostest)
+  set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_force_estimator.test
+    PROPERTIES RUN_SERIAL TRUE)
+endif()
 
 pfc_add_rostest_gtest(test_force_estimator_zero_copy test/force_estimator_zero_copy.test
   SOURCES test/estimation/force_estimator_zero_copy_node.cpp
