@@ -58,8 +58,9 @@ install(TARGETS pfc_force_estimator_nodelet
 pfc_add_rostest_gtest(test_force_estimator_rostest test/force_estimator.test
   SOURCES test/estimation/force_estimator_rostest_node.cpp
   LIBRARIES pfc_test_synthetic_flight)
-# It compares the nodelet with the core library fed the same messages: on a machine loaded by
-# other tests the nodelet's inputs can interleave otherwise (seen at load 20+), so it runs alone.
+# It compares the nodelet with the core library fed the same messages. Beside other tests at
+# load 20+ it differed in the 4th digit at one stamp (seen twice; the cause, probably the order
+# in which the nodelet's inputs arrive, is not pinned down); alone it passes. So it runs alone.
 if(TARGET test_force_estimator_rostest)
   set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_force_estimator.test
     PROPERTIES RUN_SERIAL TRUE)
