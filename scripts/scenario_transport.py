@@ -58,13 +58,6 @@ def force_torque_z(msg):
     return bagtools.wrench_force(msg) + [msg.wrench.torque.z]
 
 
-def tilt_deg(msg):
-    q = msg.pose.pose.orientation
-    # angle between body z and world z: cos = 1 - 2 (x^2 + y^2)
-    c = 1.0 - 2.0 * (q.x * q.x + q.y * q.y)
-    return [math.degrees(math.acos(max(-1.0, min(1.0, c))))]
-
-
 def transport_outcome(faults, recovery_window, schedule, t_grid, truth, desired, P, tensions):
     """Fault outcome metrics (docs/faults.md) on ground truth: each vehicle against its desired
     profile (less its own steady offset before the fault), the payload from its resting height
@@ -91,7 +84,8 @@ def analyse(cfg, schedule, bag_path, out_dir, k_z, faults=(), recovery_window=4.
     ex = {"/ground_truth/payload/pose": payload.pose_row,
           "/ground_truth/wire_tensions": lambda m: list(m.data)}
     for n in names:
-        ex[topics[n].odometry] = lambda m: bagtools.position_xyz(m) + tilt_deg(m)
+        ex[topics[n].odometry] = lambda m: bagtools.position_xyz(m) + [
+            payload.tilt_from_quaternion(m.pose.pose.orientation)]
         ex[topics[n].reference] = bagtools.position_xyz
         ex[topics[n].wrench] = force_torque_z
         ex[topics[n].true_wrench] = force_torque_z

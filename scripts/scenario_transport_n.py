@@ -116,20 +116,11 @@ def participant():
 
 
 # --- judge (world master) -------------------------------------------------------------------------
-def start_positions(names, world="/mujoco_world"):
-    deadline = time.monotonic() + WAIT_WALL
-    while not rospy.has_param(world + "/initial_state/vehicles"):
-        if rospy.is_shutdown() or time.monotonic() > deadline:
-            raise RuntimeError("no %s/initial_state: is the world loaded?" % world)
-        time.sleep(0.05)
-    return {n: tuple(rospy.get_param("%s/initial_state/%s/position" % (world, n))) for n in names}
-
-
 def fly(cfg, names, out_dir, closed_files):
     """Loads the world, runs it until every vehicle closed its flight log. Returns the wall
     time the world took for [first step, mission end] of sim time, and the mission end."""
     with stack.loaded_world(TAG, wait_for_clock=False) as world:
-        starts = start_positions(names)
+        starts = stack.start_positions(names, world_process=world, timeout=WAIT_WALL)
         end = mission_end(cfg, starts[cfg["master"]])
         rospy.loginfo("%s: master %s, %d slaves, %.0f s of sim time", TAG, cfg["master"],
                       len(names) - 1, end)

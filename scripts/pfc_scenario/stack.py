@@ -39,6 +39,20 @@ class ComponentRefusals:
                 values = {kv.key: kv.value for kv in st.values}
                 self.refusals.setdefault(st.name, values.get("error", st.message))
 
+    def reason(self, suffix):
+        """The reason of the first refusal by a component whose status name ends with `suffix`
+        (e.g. WORLD_DIAGNOSTIC), else None."""
+        for name, why in sorted(self.refusals.items()):
+            if name.endswith(suffix):
+                return why
+        return None
+
+    @staticmethod
+    def node_of(status_name):
+        """The node that published a status, with its leading slash: diagnostic_updater names
+        a status "<node>: <task>" with the node's name without the slash."""
+        return "/" + status_name.split(":", 1)[0].strip().lstrip("/")
+
     def check(self):
         """RuntimeError naming every refusing component and its reason, if any refused."""
         if self.refusals:
@@ -108,10 +122,8 @@ def wait_for_component_diagnostics(mav, timeout=120.0):
     deadline = time.monotonic() + timeout
     while not rospy.is_shutdown():
         refusals.check()
-        # diagnostic_updater names a status "<node>: <task>", the node without its leading
-        # slash (e.g. "firefly1/linear_mpc: ...").
-        heard = {name.split(":", 1)[0].strip().lstrip("/") for name in list(refusals.heard)}
-        missing = [n for n in expected if n.lstrip("/") not in heard]
+        heard = {ComponentRefusals.node_of(name) for name in list(refusals.heard)}
+        missing = [n for n in expected if n not in heard]
         if not missing:
             return
         if time.monotonic() > deadline:
@@ -175,56 +187,30 @@ def stop_world(process):
 WORLD_DIAGNOSTIC = "MuJoCo world"  # the world nodelet's diagnostic status name (its suffix)
 
 
-class _WorldRefusal:
-    """Listens on /diagnostics for the world's refusal of its configuration (ERROR status
-    "configuration refused", value `error` = the reason), so a driver fails at once instead of
-    waiting for parameters the world will never set."""
-
-    def __init__(self):
-        from diagnostic_msgs.msg import DiagnosticArray
-        self.reason = None
-        self._sub = rospy.Subscriber("/diagnostics", DiagnosticArray, self._on, queue_size=20)
-
-    def _on(self, msg):
-        for st in msg.status:
-            if st.name.endswith(WORLD_DIAGNOSTIC) and st.message == REFUSED:
-                values = {kv.key: kv.value for kv in st.values}
-                self.reason = values.get("error", st.message)
-
-    def close(self):
-        self._sub.unregister()
-
-
-def start_positions(names, world_process=None, world="/mujoco_world", timeout=60.0,
-                    refusal=None):
+def start_positions(names, world_process=None, world="/mujoco_world", timeout=60.0):
     """{name: (x, y, z)} of every vehicle at t = 0, from the world's ~initial_state parameters
     (set before its first step): the plan does not depend on when the driver starts.
 
     Fails fast with a clear RuntimeError: at once when the world refused its configuration (its
     ERROR diagnostic) or its loader `world_process` exited, when a vehicle of `names` is not in
-    the world, and after `timeout` wall s without ~initial_state. `refusal`: a _WorldRefusal
-    subscribed before the world was loaded (else one is made here)."""
+    the world, and after `timeout` wall s without ~initial_state. Refusals come from the driver's
+    one listener (component_refusals()); make it before loading the world so that no report is
+    missed."""
     key = world + "/initial_state/vehicles"
-    own = refusal is None
-    if own:
-        refusal = _WorldRefusal()
+    refusals = component_refusals()
     deadline = time.monotonic() + timeout
-    try:
-        while not rospy.has_param(key):
-            if rospy.is_shutdown():
-                raise rospy.ROSInterruptException("shutdown while waiting for %s" % key)
-            if refusal.reason is not None:
-                raise RuntimeError("the world refused its configuration (%s): no %s"
-                                   % (refusal.reason, key))
-            if world_process is not None and world_process.poll() is not None:
-                raise RuntimeError("the world nodelet loader exited (code %s) before setting %s"
-                                   % (world_process.returncode, key))
-            if time.monotonic() > deadline:
-                raise RuntimeError("no %s after %.0f s: is the world loaded?" % (key, timeout))
-            time.sleep(0.005)
-    finally:
-        if own:
-            refusal.close()
+    while not rospy.has_param(key):
+        if rospy.is_shutdown():
+            raise rospy.ROSInterruptException("shutdown while waiting for %s" % key)
+        reason = refusals.reason(WORLD_DIAGNOSTIC)
+        if reason is not None:
+            raise RuntimeError("the world refused its configuration (%s): no %s" % (reason, key))
+        if world_process is not None and world_process.poll() is not None:
+            raise RuntimeError("the world nodelet loader exited (code %s) before setting %s"
+                               % (world_process.returncode, key))
+        if time.monotonic() > deadline:
+            raise RuntimeError("no %s after %.0f s: is the world loaded?" % (key, timeout))
+        time.sleep(0.005)
     known = list(rospy.get_param(key))
     missing = [n for n in names if n not in known]
     if missing:
@@ -269,22 +255,19 @@ def fly_planned(tag, mavs, stack_inputs, publishers, plan, from_initial_state=Tr
         early = plan(None)
         for publisher, message in early[0].items():
             publisher.publish(message)
-    refusal = _WorldRefusal()  # subscribed before the world exists: no report is missed
-    try:
-        with loaded_world(tag, wait_for_clock=False) as world:
-            starts = start_positions(mavs, world_process=world, refusal=refusal)
-            if early is None:
-                messages, end_time, result = plan(starts)
-                for publisher, message in messages.items():
-                    publisher.publish(message)
-            else:
-                _, end_time, result = early
-            clock = WallClock()
-            if not run_until(end_time, world, tag):
-                return None
-            return result, clock.real_time_factor()
-    finally:
-        refusal.close()
+    component_refusals()  # subscribed before the world exists: no report is missed
+    with loaded_world(tag, wait_for_clock=False) as world:
+        starts = start_positions(mavs, world_process=world)
+        if early is None:
+            messages, end_time, result = plan(starts)
+            for publisher, message in messages.items():
+                publisher.publish(message)
+        else:
+            _, end_time, result = early
+        clock = WallClock()
+        if not run_until(end_time, world, tag):
+            return None
+        return result, clock.real_time_factor()
 
 
 def run_until(end_time, world, tag, on_tick=None, log_period=10.0, pace=None):

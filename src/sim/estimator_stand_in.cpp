@@ -24,6 +24,25 @@ void EstimatorStandIn::record(const model::RigidBodyState& truth, double time) {
   history_[newest_] = Sample{truth, time};
 }
 
+void EstimatorStandIn::updateVelocityErrorDiscretisation(double dt) {
+  // Constant for a constant dt: computed once, not per step (the same arithmetic, so the
+  // same numbers).
+  const double tau = config_.velocity_error_time_constant;
+  const double sigma_v = config_.velocity_error;
+  const double sigma_p = sigma_v * tau;
+  const double w = 1.0 / tau;
+  const double decay = std::exp(-w * dt);
+  Eigen::Matrix2d transition;
+  transition << 1.0 + w * dt, dt, -w * w * dt, 1.0 - w * dt;
+  transition *= decay;
+  const Eigen::Matrix2d stationary =
+      Eigen::Vector2d(sigma_p * sigma_p, sigma_v * sigma_v).asDiagonal();
+  const Eigen::Matrix2d innovation = stationary - transition * stationary * transition.transpose();
+  velocity_error_transition_ = transition;
+  velocity_error_root_ = innovation.llt().matrixL();
+  velocity_error_dt_ = dt;
+}
+
 void EstimatorStandIn::sample(double dt) {
   // The oldest entry of the ring is `latency` old (or the initial state early on).
   const Sample& delayed = history_[(newest_ + 1) % history_.size()];
@@ -55,20 +74,12 @@ void EstimatorStandIn::sample(double dt) {
       position_error_ = noise_.gaussian3(sigma_p);
       velocity_error_ = noise_.gaussian3(sigma_v);
     } else {
-      const double w = 1.0 / tau;
-      const double decay = std::exp(-w * dt);
-      Eigen::Matrix2d transition;
-      transition << 1.0 + w * dt, dt, -w * w * dt, 1.0 - w * dt;
-      transition *= decay;
-      const Eigen::Matrix2d stationary =
-          Eigen::Vector2d(sigma_p * sigma_p, sigma_v * sigma_v).asDiagonal();
-      const Eigen::Matrix2d innovation =
-          stationary - transition * stationary * transition.transpose();
-      const Eigen::Matrix2d root = innovation.llt().matrixL();
+      if (dt != velocity_error_dt_) updateVelocityErrorDiscretisation(dt);
       for (int axis = 0; axis < 3; ++axis) {
         const Eigen::Vector2d x(position_error_[axis], velocity_error_[axis]);
         const Eigen::Vector2d next =
-            transition * x + root * Eigen::Vector2d(noise_.gaussian(1.0), noise_.gaussian(1.0));
+            velocity_error_transition_ * x +
+            velocity_error_root_ * Eigen::Vector2d(noise_.gaussian(1.0), noise_.gaussian(1.0));
         position_error_[axis] = next[0];
         velocity_error_[axis] = next[1];
       }

@@ -2,6 +2,8 @@
 // without the admittance FSM.
 #include <gtest/gtest.h>
 
+#include <limits>
+
 #include "passive_force_control/estimation/hover_offset_calibration.h"
 #include "passive_force_control/model/layered_config.h"
 
@@ -95,6 +97,32 @@ TEST(HoverOffsetCalibration, NonFiniteInputIsNotAveraged) {
   EXPECT_EQ(c.phase(), HoverOffsetCalibration::Phase::kWaiting);
   c.step(nan, Eigen::Vector4d(0, 0, -1.0, 0), true, kStill, kStill);
   EXPECT_FALSE(c.calibrated());
+}
+
+TEST(HoverOffsetCalibration, AStampThatGoesBackStartsTheWaitAgain) {
+  HoverOffsetCalibration c(enabled());
+  const Eigen::Vector4d offset(0.0, 0.0, -1.0, 0.0);
+  // Averaging for 0.9 s of the 1 s T_avg, then the clock restarts at 0 (e.g. a restarted
+  // driver): the averaging so far must not complete with stamps of another time base.
+  double t = run(&c, 10.0, 0.5 + 0.9, offset);
+  ASSERT_EQ(c.phase(), HoverOffsetCalibration::Phase::kAveraging);
+  c.step(0.0, offset, true, kStill, kStill);
+  EXPECT_EQ(c.phase(), HoverOffsetCalibration::Phase::kWaiting);
+  EXPECT_EQ(c.progress(), 0.0);
+  // From the new time base it waits the full hover time and averages T_avg again.
+  t = run(&c, 0.01, 0.5 + 0.98, offset);
+  EXPECT_FALSE(c.calibrated());
+  run(&c, t, 0.05, offset);
+  ASSERT_TRUE(c.calibrated());
+  EXPECT_NEAR(c.offset()[2], -1.0, 1e-12);
+  // A non-finite stamp is ignored, not averaged.
+  HoverOffsetCalibration d(enabled());
+  run(&d, 0.0, 0.7, offset);
+  d.step(std::numeric_limits<double>::quiet_NaN(), Eigen::Vector4d::Constant(100.0), true, kStill,
+         kStill);
+  run(&d, 0.7, 1.0, offset);
+  ASSERT_TRUE(d.calibrated());
+  EXPECT_NEAR(d.offset()[2], -1.0, 1e-12);
 }
 
 TEST(HoverOffsetCalibrationParameters, RefusesImpossibleValuesNamingTheKey) {

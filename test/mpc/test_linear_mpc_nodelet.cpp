@@ -13,6 +13,7 @@
 #include <mutex>
 #include <string>
 
+#include "passive_force_control/AdmittanceCoupling.h"
 #include "passive_force_control/AttitudeThrust.h"
 
 namespace {
@@ -25,6 +26,7 @@ class LinearMpcNodeletTest : public ::testing::Test {
     odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odometry", 10);
     ref_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("reference", 10);
     traj_pub_ = nh_.advertise<trajectory_msgs::MultiDOFJointTrajectory>("reference_trajectory", 10);
+    coupling_pub_ = nh_.advertise<passive_force_control::AdmittanceCoupling>("coupling", 10);
     cmd_sub_ =
         nh_.subscribe("command/attitude_thrust", 100, &LinearMpcNodeletTest::onCommand, this);
     path_sub_ = nh_.subscribe("predicted_trajectory", 10, &LinearMpcNodeletTest::onPath, this);
@@ -32,11 +34,12 @@ class LinearMpcNodeletTest : public ::testing::Test {
     spinner_.start();
     const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(15.0);
     while ((odom_pub_.getNumSubscribers() == 0 || ref_pub_.getNumSubscribers() == 0 ||
-            cmd_sub_.getNumPublishers() == 0) &&
+            coupling_pub_.getNumSubscribers() == 0 || cmd_sub_.getNumPublishers() == 0) &&
            ros::WallTime::now() < deadline) {
       ros::WallDuration(0.05).sleep();
     }
     ASSERT_GT(odom_pub_.getNumSubscribers(), 0u);
+    ASSERT_GT(coupling_pub_.getNumSubscribers(), 0u) << "the default MPC subscribes coupling";
   }
 
   void onCommand(const passive_force_control::AttitudeThrustConstPtr& msg) {
@@ -116,7 +119,7 @@ class LinearMpcNodeletTest : public ::testing::Test {
 
   ros::NodeHandle nh_;
   ros::AsyncSpinner spinner_{2};
-  ros::Publisher odom_pub_, ref_pub_, traj_pub_;
+  ros::Publisher odom_pub_, ref_pub_, traj_pub_, coupling_pub_;
   ros::Subscriber cmd_sub_, path_sub_, diag_sub_;
   std::mutex mutex_;
   std::deque<passive_force_control::AttitudeThrust> commands_;
@@ -184,6 +187,25 @@ TEST_F(LinearMpcNodeletTest, AllCasesInOneFlight) {
   c = exchange(odometry(ros::Time::now()));
   EXPECT_GT(c.pitch, 0.02) << "bad trajectories must be refused";
 
+  // 4b. Bad admittance couplings (the default MPC takes the admitted force as known): a NaN
+  //     offset and a zero stamp are refused and counted; the command stays finite and the +x
+  //     reference is still flown.
+  passive_force_control::AdmittanceCoupling coupling;
+  coupling.header.stamp = ros::Time::now();
+  coupling.engaged = true;
+  coupling.axis_enabled = {true, true, true};
+  coupling.offset[0] = NAN;
+  coupling.admitted_force[2] = INFINITY;
+  coupling_pub_.publish(coupling);
+  coupling.offset[0] = 0.0;
+  coupling.admitted_force[2] = 0.0;
+  coupling.header.stamp = ros::Time();
+  coupling_pub_.publish(coupling);
+  ros::WallDuration(0.1).sleep();
+  c = exchange(odometry(ros::Time::now()));
+  EXPECT_GT(c.pitch, 0.02) << "bad couplings must not move the vehicle off its reference";
+  EXPECT_TRUE(std::isfinite(c.roll) && std::isfinite(c.pitch) && std::isfinite(c.thrust));
+
   // 5. NaN odometry and a non-unit quaternion: failsafe command (level, hover thrust).
   nav_msgs::Odometry bad = odometry(ros::Time::now());
   bad.twist.twist.linear.x = NAN;
@@ -234,6 +256,7 @@ TEST_F(LinearMpcNodeletTest, AllCasesInOneFlight) {
   EXPECT_GE(diagnosticValue("rejected_reference"), 3.0);
   EXPECT_GE(diagnosticValue("rejected_trajectory"), 3.0);
   EXPECT_GE(diagnosticValue("rejected_odometry"), 2.0);
+  EXPECT_GE(diagnosticValue("rejected_wrench"), 2.0) << "both bad couplings counted";
   EXPECT_GE(diagnosticValue("stale_odometry"), 1.0);
   EXPECT_GE(diagnosticValue("odometry_backwards"), 1.0);
   EXPECT_GT(diagnosticValue("failsafe_commands"), 30.0);

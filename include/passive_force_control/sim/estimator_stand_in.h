@@ -1,5 +1,6 @@
 #pragma once
 
+#include <limits>
 #include <vector>
 
 #include "passive_force_control/model/rigid_body_state.h"
@@ -34,6 +35,8 @@ class EstimatorStandIn {
     model::RigidBodyState state;
     double time = 0.0;
   };
+  void updateVelocityErrorDiscretisation(double dt);
+
   EstimatorConfig config_;
   NoiseSource noise_;
   std::vector<Sample> history_;  // ring buffer, latency / physics period + 1 entries
@@ -43,6 +46,10 @@ class EstimatorStandIn {
   Eigen::Vector3d position_error_ = Eigen::Vector3d::Zero();  // world, second-order Gauss-Markov
   Eigen::Vector3d velocity_error_ = Eigen::Vector3d::Zero();  // its time derivative
   Eigen::Vector3d attitude_error_ = Eigen::Vector3d::Zero();  // body rotation vector
+  // Exact discretisation of the velocity error for velocity_error_dt_ (NaN: not yet made).
+  double velocity_error_dt_ = std::numeric_limits<double>::quiet_NaN();
+  Eigen::Matrix2d velocity_error_transition_ = Eigen::Matrix2d::Zero();
+  Eigen::Matrix2d velocity_error_root_ = Eigen::Matrix2d::Zero();
   bool errors_started_ = false;  // the Gauss-Markov states start from their stationary law
   std::uint64_t jumps_ = 0;
   Eigen::Vector3d fault_offset_ = Eigen::Vector3d::Zero();
