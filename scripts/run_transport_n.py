@@ -21,6 +21,7 @@ with --require-completed, the transport completed); 1 otherwise; 2: bad argument
 """
 import argparse
 import json
+import math
 import os
 import re
 import signal
@@ -80,6 +81,28 @@ def parse_args(argv):
     return p.parse_args([a for a in argv if not a.startswith("__")])
 
 
+def wire_springs(material, length, n, source):
+    """`wires:` overrides of the generated wire1..n: nylon's tension-only spring for a rest
+    length `length` (docs/sim.md, "Nylon wires"): k = EA / L0, c = loss_factor k / (2 pi f).
+    ValueError naming the key when the material is not positive and finite."""
+    if not isinstance(material, dict):
+        raise ValueError("%s: wire_material must map axial_stiffness, loss_factor, frequency"
+                         % source)
+    values = {}
+    for key in ("axial_stiffness", "loss_factor", "frequency"):
+        v = material.get(key)
+        if isinstance(v, bool) or not isinstance(v, (int, float)) or not math.isfinite(v) or v <= 0:
+            raise ValueError("%s: wire_material.%s must be a number > 0, got %r" % (source, key, v))
+        values[key] = float(v)
+    unknown = sorted(set(material) - set(values))
+    if unknown:
+        raise ValueError("%s: wire_material has unknown keys %s" % (source, unknown))
+    k = values["axial_stiffness"] / float(length)
+    c = values["loss_factor"] * k / (2.0 * math.pi * values["frequency"])
+    return [{"name": "wire%d" % (i + 1), "length": float(length), "stiffness": k, "damping": c}
+            for i in range(n)]
+
+
 def write_scene(args, root):
     src = args.scene_config or os.path.join(root, "config/scenes/transport_n.yaml")
     with open(src) as f:
@@ -88,6 +111,9 @@ def write_scene(args, root):
     w["transport_n"]["vehicle_count"] = args.n
     if args.payload is not None:
         w["transport_n"]["payload_mass"] = args.payload
+    material = scene.pop("wire_material", None)
+    if material is not None:
+        w["wires"] = wire_springs(material, w["transport_n"]["wire_length"], args.n, src)
     base = os.path.dirname(os.path.abspath(src))
     for key in ("models_directory", "firefly_parameters"):
         w[key] = os.path.normpath(os.path.join(base, w[key]))

@@ -18,6 +18,16 @@ world:
   models_directory: ../../sim/models
   firefly_parameters: ../firefly.yaml
   seed: 1
-  estimator: {type: vi}
-  rotor_speed_noise: 2.0
-  mismatch: {mass: 0.0, inertia: 0.0, thrust_constant: 0.0}
+  # --- imperfections, as in the two-vehicle transport (docs/sim.md); every vehicle alike ---
+  mismatch: {mass: 0.045, inertia: 0.05, thrust_constant: -0.04, rotor_drag: 0.10,
+             motor_time_constant: -0.2}
+  estimator: {type: vi, preset: realistic}
+  imu: {enabled: true, gyro_initial_bias: 0.002}   # ADIS16448 noise densities (defaults)
+  rotor_speed_noise: 2.0            # rad/s
+  rotor_speed_quantization: 4.0     # rad/s
+  rotor_speed_rate: 50.0            # Hz
+  battery_sag: 0.03                 # thrust lost per 10 min
+# Nylon wires (docs/sim.md, "Nylon wires"): the launcher turns this into each generated wire's
+# tension-only spring, k = EA / L0 and c = loss_factor k / (2 pi frequency), so another
+# wire_length keeps the material (1 m: 1963 N/m, 3.1 N s/m, as the two-vehicle transport's).
+wire_material: {axial_stiffness: 1963.0, loss_factor: 0.05, frequency: 5.0}

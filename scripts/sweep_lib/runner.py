@@ -127,6 +127,37 @@ def build_command(run, grid, paths, master_port, lcm_url):
     return run_dir, out_dir, cmd
 
 
+# roslaunch gives the master it starts 10 s of wall time and then fails with "could not contact
+# master" before any node runs; on a machine at load 20-30 this happens to about 1 run in 25.
+# Such a run never began, so it is started again (at most this many attempts in all); a run
+# that began and failed is never repeated.
+MASTER_START_ATTEMPTS = 3
+_MASTER_NEVER_STARTED = b"could not contact master"
+
+
+def _master_never_started(log_path, offset):
+    """True if the log from `offset` on holds roslaunch's failure to reach its own master."""
+    with open(log_path, "rb") as f:
+        f.seek(offset)
+        return _MASTER_NEVER_STARTED in f.read()
+
+
+def _attempt(cmd, env, log, timeout):
+    """One start of the run's command; (status, returncode), status ok/failed/timeout."""
+    try:
+        proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env,
+                                stdin=subprocess.DEVNULL, start_new_session=True)
+    except OSError as e:
+        log.write(("[sweep] cannot start: %s\n" % e).encode())
+        return "failed", None
+    try:
+        returncode = proc.wait(timeout=timeout)
+        return ("ok" if returncode == 0 else "failed"), returncode
+    except subprocess.TimeoutExpired:
+        stop(proc)
+        return "timeout", proc.returncode
+
+
 def run_one(run, grid, paths, slot, use_netns):
     """Runs one scenario to its end or its timeout; writes and returns runs/<id>/result.json."""
     master_port, lcm_url = isolation(slot, use_netns)
@@ -144,22 +175,21 @@ def run_one(run, grid, paths, slot, use_netns):
     with open(os.path.join(run_dir, "command.txt"), "w") as f:
         f.write(" ".join(shlex.quote(c) for c in cmd) + "\n")
     start = time.monotonic()
-    status, returncode = "failed", None
+    attempts = 0
     with open(os.path.join(run_dir, "log.txt"), "wb") as log:
-        try:
-            proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=env,
-                                    stdin=subprocess.DEVNULL, start_new_session=True)
-        except OSError as e:
-            log.write(("[sweep] cannot start: %s\n" % e).encode())
-            proc = None
-        if proc is not None:
-            try:
-                returncode = proc.wait(timeout=grid["timeout"])
-                status = "ok" if returncode == 0 else "failed"
-            except subprocess.TimeoutExpired:
-                status = "timeout"
-                stop(proc)
-                returncode = proc.returncode
+        while True:
+            attempts += 1
+            log.flush()
+            log_start = os.fstat(log.fileno()).st_size  # the child writes to the same file
+            status, returncode = _attempt(cmd, env, log, grid["timeout"])
+            if (status != "failed" or attempts >= MASTER_START_ATTEMPTS or
+                    not _master_never_started(os.path.join(run_dir, "log.txt"), log_start) or
+                    os.path.exists(os.path.join(out_dir, "metrics.json"))):
+                break
+            log.write(("[sweep] roslaunch's own master did not come up (attempt %d of %d): "
+                       "the scenario never started; starting the run again\n"
+                       % (attempts, MASTER_START_ATTEMPTS)).encode())
+            log.flush()
     wall = time.monotonic() - start
     metrics, note = {}, ""
     mpath = os.path.join(out_dir, "metrics.json")
@@ -175,10 +205,13 @@ def run_one(run, grid, paths, slot, use_netns):
         note = "no end within %.0f s (timeout): stopped" % grid["timeout"]
     else:
         note = "exit code %s" % returncode
+    if attempts > 1:
+        note = ("%s; " % note if note else "") + (
+            "%d attempts (roslaunch could not contact its own master)" % attempts)
     success = status == "ok" and meets(metrics, grid["success"].get(run["scenario"], {}))
     result = dict(run, status=status, success=success, returncode=returncode,
                   wall_s=round(wall, 3), note=note, metrics=metrics, lcm_url=lcm_url,
-                  master_port=master_port, netns=use_netns)
+                  master_port=master_port, netns=use_netns, attempts=attempts)
     tmp = os.path.join(run_dir, "result.json.tmp")
     with open(tmp, "w") as f:
         json.dump(result, f, indent=1, sort_keys=True)

@@ -80,6 +80,29 @@ class Arguments(unittest.TestCase):
         self.assertEqual(w["transport_n"]["shape"], "plate")
         self.assertTrue(os.path.isabs(w["models_directory"]))
         self.assertTrue(os.path.isfile(w["firefly_parameters"]))
+        # The default scene's nylon: one spring per generated wire, the two-vehicle transport's
+        # 1963 N/m and 3.1 N s/m at 1 m.
+        self.assertEqual([e["name"] for e in w["wires"]], ["wire%d" % i for i in range(1, 7)])
+        self.assertAlmostEqual(w["wires"][0]["stiffness"], 1963.0)
+        self.assertAlmostEqual(w["wires"][0]["damping"], 3.12, places=2)
+        self.assertEqual(w["mismatch"]["mass"], 0.045)  # the imperfect world, like every scene
+
+    def test_wire_material_scales_with_length_and_bad_material_is_refused(self):
+        springs = launcher.wire_springs(
+            {"axial_stiffness": 1963.0, "loss_factor": 0.05, "frequency": 5.0}, 1.3, 3, "s.yaml")
+        self.assertEqual(len(springs), 3)
+        self.assertAlmostEqual(springs[2]["stiffness"], 1510.0, places=0)  # docs/sim.md
+        self.assertAlmostEqual(springs[2]["damping"], 2.4, places=1)
+        good = {"axial_stiffness": 1963.0, "loss_factor": 0.05, "frequency": 5.0}
+        for key, bad in (("axial_stiffness", -1.0), ("loss_factor", 0.0),
+                         ("frequency", float("nan")), ("axial_stiffness", "stiff"),
+                         ("loss_factor", True)):
+            with self.assertRaisesRegex(ValueError, "wire_material.%s" % key):
+                launcher.wire_springs(dict(good, **{key: bad}), 1.0, 4, "s.yaml")
+        with self.assertRaisesRegex(ValueError, "unknown keys \\['modulus'\\]"):
+            launcher.wire_springs(dict(good, modulus=2.5e9), 1.0, 4, "s.yaml")
+        with self.assertRaisesRegex(ValueError, "must map"):
+            launcher.wire_springs([1963.0], 1.0, 4, "s.yaml")
 
 
 if __name__ == "__main__":

@@ -165,6 +165,38 @@ class SweepTest(unittest.TestCase):
         self.assertEqual(r.returncode, 0, r.stderr)
         self.assertTrue(os.path.isdir(os.path.join(out, "runs", "0001_fake_s5_mismatch-0.0")))
 
+    # -- a run whose roslaunch master never came up -----------------------------------------------
+    def test_a_run_whose_master_never_came_up_is_started_again_and_only_that(self):
+        out = os.path.join(self.dir, "out")
+        r = sweep("run", self.fake_grid(seeds="[5, 6, 7, 3]", extra=""), "-o", out)
+        self.assertEqual(r.returncode, 0, r.stderr)
+
+        def result(seed):
+            with open(os.path.join(out, "runs", "%04d_fake_s%d_mismatch-0.0" % (
+                    [5, 6, 7, 3].index(seed), seed), "result.json")) as f:
+                return json.load(f)
+
+        def starts(seed):
+            with open(os.path.join(out, "runs", "%04d_fake_s%d_mismatch-0.0" % (
+                    [5, 6, 7, 3].index(seed), seed), "out", "starts")) as f:
+                return len(f.read().splitlines())
+
+        # Seed 5: failed at the first start only; the second start ran it to its end.
+        self.assertEqual(result(5)["status"], "ok")
+        self.assertEqual(result(5)["attempts"], 2)
+        self.assertIn("2 attempts", result(5)["note"])
+        self.assertEqual(starts(5), 2)
+        # Seed 6: never came up: three starts, then failed with the reason.
+        self.assertEqual(result(6)["status"], "failed")
+        self.assertEqual(result(6)["attempts"], 3)
+        self.assertIn("could not contact its own master", result(6)["note"])
+        # Seed 7 wrote metrics (it began): never repeated. Seed 3 failed otherwise: never repeated.
+        self.assertEqual(result(7)["attempts"], 1)
+        self.assertEqual(starts(7), 1)
+        self.assertEqual(result(3)["attempts"], 1)
+        with open(os.path.join(out, "runs", "0000_fake_s5_mismatch-0.0", "log.txt")) as f:
+            self.assertIn("starting the run again", f.read())
+
     # -- a hanging run -----------------------------------------------------------------------------
     def test_hanging_run_times_out_and_the_sweep_goes_on(self):
         out = os.path.join(self.dir, "out")
