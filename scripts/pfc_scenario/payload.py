@@ -34,6 +34,12 @@ def quaternion_matrix(q):
                      [2 * (x * z - w * y), 2 * (y * z + w * x), 1 - 2 * (x * x + y * y)]])
 
 
+def pose_row(msg):
+    """Extractor of /ground_truth/payload/pose: x, y, z, tilt [deg], qw, qx, qy, qz."""
+    p, q = msg.pose.position, msg.pose.orientation
+    return [p.x, p.y, p.z, tilt_from_quaternion(q), q.w, q.x, q.y, q.z]
+
+
 def held_point(P, master_start_xy):
     """World position of the point of the object under the master's start, for every row of
     P (pose_row columns): the object's attachment of the master's wire. A row that is NaN (a

@@ -49,6 +49,19 @@ class HeldPointTest(unittest.TestCase):
         self.assertTrue(np.all(np.isnan(held[1])))
         np.testing.assert_allclose(held[2], [0.6, 0.0, 1.0], atol=1e-12)
 
+    def test_pose_row_of_a_pose_message(self):
+        from geometry_msgs.msg import PoseStamped
+        m = PoseStamped()
+        m.pose.position.x, m.pose.position.y, m.pose.position.z = 1.0, 2.0, 3.0
+        a = math.radians(10)
+        m.pose.orientation.w, m.pose.orientation.y = math.cos(a / 2), math.sin(a / 2)
+        r = payload.pose_row(m)
+        self.assertEqual(r[:3], [1.0, 2.0, 3.0])
+        self.assertAlmostEqual(r[3], 10.0, places=9)
+        self.assertEqual(r[4:], [math.cos(a / 2), 0.0, math.sin(a / 2), 0.0])
+        held, _ = payload.held_point(np.array([r]), (1.0, 2.0))
+        np.testing.assert_allclose(held[0], [1.0, 2.0, 3.0], atol=1e-12)
+
     def test_tilt(self):
         class Q:
             pass
