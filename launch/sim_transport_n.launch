@@ -14,6 +14,7 @@
   <arg name="estimator" default="vi" doc="state-estimate stand-in: vi (paper) or mocap"/>
   <arg name="payload" default="1.5" doc="kg, the plate's mass (refused with the thrust margin if the vehicles cannot lift it)"/>
   <arg name="mismatch" default="" doc="model mismatch fraction (world.launch); empty keeps the scene's"/>
+  <arg name="scene_config" default="$(find passive_force_control)/config/scenes/transport_n.yaml" doc="the scene the launcher generates from (the imperfect world; config/scenes/ideal/transport_n.yaml: its ideal twin)"/>
   <arg name="out_dir" default="/tmp/pfc_transport_n"/>
   <arg name="lcm_url" default="" doc="empty: a private port with ttl=0"/>
   <arg name="timeout" default="900" doc="s wall for the whole run"/>
@@ -23,6 +24,6 @@
   <node pkg="passive_force_control" type="run_transport_n.py" name="transport_n_launcher"
         output="screen" required="$(arg driver_required)"
         args="--n $(arg n) --seed $(arg seed) --estimator $(arg estimator) --payload $(arg payload)
-              --out-dir $(arg out_dir) --timeout $(arg timeout) --mismatch '$(arg mismatch)'
+              --out-dir $(arg out_dir) --timeout $(arg timeout) --mismatch '$(arg mismatch)' --scene-config $(arg scene_config)
               --lcm-url '$(arg lcm_url)' --require-completed $(arg require_completed)"/>
 </launch>
