@@ -13,7 +13,7 @@ CCACHE := $(shell command -v ccache 2>/dev/null)
 ABS_BUILD := $(abspath $(BUILD_DIR))
 DEPS_STAMP := $(ABS_BUILD)/.deps-ok
 
-.PHONY: all deps build test bench demo lint format rviz screenshots clean help sweep faults sanitize tsan fuzz
+.PHONY: all deps build test bench demo lint format rviz screenshots clean help sweep faults soak sanitize tsan fuzz
 
 all: build
 
@@ -27,6 +27,7 @@ help:
 	@echo "make screenshots  rviz under Xvfb: docs/img/rviz_{transport,wall_collision,leash}.png"
 	@echo "make lint    catkin_lint and clang-format check"
 	@echo "make sweep GRID=config/sweeps/smoke.yaml [SWEEP_ARGS=--resume]   parameter sweep into $(OUT_DIR)/sweep/<grid>"
+	@echo "make soak [SOAK_SECONDS=3600]  one long unpaced leash hover (admittance engaged): RSS/fds per process, $(OUT_DIR)/soak/soak.json"
 	@echo "make faults  the fault matrix (each fault on hover and transport): $(OUT_DIR)/sweep/faults/fault_matrix.md"
 	@echo "make sanitize  ASan+UBSan build in build-sanitize/: every gtest and one scenario"
 	@echo "make tsan    ThreadSanitizer build of the LCM link (bridge component) in build-tsan/"
@@ -75,6 +76,10 @@ sweep: build
 
 # The fault matrix (docs/faults.md): every fault on the hover and the transport, one seed;
 # the table is OUT_DIR/sweep/faults/fault_matrix.md.
+soak: build
+	@PFC_BUILD_DIR=$(ABS_BUILD) /usr/bin/python3 scripts/soak.py --sim-seconds $(or $(SOAK_SECONDS),3600) \
+	  --out $(OUT_DIR)/soak
+
 faults: build
 	@PFC_BUILD_DIR=$(ABS_BUILD) /usr/bin/python3 scripts/sweep run config/sweeps/faults.yaml \
 	  -o $(OUT_DIR)/sweep/faults $(SWEEP_ARGS)

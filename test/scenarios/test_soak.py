@@ -1,0 +1,76 @@
+"""scripts/soak.py without ROS: the slope per simulated hour, the verdict on flat and growing
+processes, the names of processes and the process tree, the argument refusals."""
+import os
+import subprocess
+import sys
+import unittest
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+ROOT = os.path.dirname(os.path.dirname(HERE))
+sys.path.insert(0, os.path.join(ROOT, "scripts"))
+
+import soak  # noqa: E402
+
+
+def run(name, rss_kb_at, fds_at, times):
+    return [(t, name, rss_kb_at(t), fds_at(t), 7) for t in times]
+
+
+class SoakTest(unittest.TestCase):
+    def test_slope_is_per_simulated_hour(self):
+        t = [0.0, 600.0, 1200.0, 1800.0]
+        self.assertAlmostEqual(soak.slope_per_hour(t, [10.0, 11.0, 12.0, 13.0]), 6.0)
+        self.assertAlmostEqual(soak.slope_per_hour(t, [5.0] * 4), 0.0)
+        self.assertTrue(soak.slope_per_hour([1.0], [1.0]) != soak.slope_per_hour([1.0], [1.0]))
+        self.assertTrue(soak.slope_per_hour([1.0, 1.0], [1.0, 2.0]) !=
+                        soak.slope_per_hour([1.0, 1.0], [1.0, 2.0]))  # NaN: one time
+
+    def test_a_flat_process_passes_and_a_leak_is_named(self):
+        times = [120.0 + 60.0 * k for k in range(60)]
+        samples = run("firefly1_manager", lambda t: 34000, lambda t: 37, times)
+        # 10 MB per simulated hour, and one more open file every 10 minutes.
+        samples += run("leaky", lambda t: 50000 + 10 * 1024 * t / 3600.0,
+                       lambda t: 20 + int(t / 600.0), times)
+        report, problems = soak.judge(samples, warmup=120.0, max_rss_mb_per_hour=5.0,
+                                      max_fds_per_hour=1.0)
+        self.assertAlmostEqual(report["firefly1_manager"]["rss_mb_per_hour"], 0.0)
+        self.assertAlmostEqual(report["leaky"]["rss_mb_per_hour"], 10.0, places=6)
+        self.assertGreater(report["leaky"]["fds_per_hour"], 5.0)
+        self.assertEqual(len(problems), 2)
+        self.assertTrue(all(p.startswith("leaky: ") for p in problems))
+
+    def test_the_warmup_is_left_out(self):
+        # Memory that grows only while starting (first 60 s) is not a leak.
+        times = [10.0 * k for k in range(100)]
+        samples = run("world_manager", lambda t: 20000 + (1000 * t if t < 60 else 60000),
+                      lambda t: 30, times)
+        _, problems = soak.judge(samples, 60.0, 5.0, 1.0)
+        self.assertEqual(problems, [])
+        _, problems = soak.judge(samples, 0.0, 5.0, 1.0)
+        self.assertEqual(len(problems), 1)
+
+    def test_process_names(self):
+        self.assertEqual(soak.process_name(["/usr/lib/nodelet/nodelet", "manager",
+                                            "__name:=firefly1_manager", "__log:=x"]),
+                         "firefly1_manager")
+        self.assertEqual(soak.process_name(["/usr/bin/python3", "/usr/bin/rosmaster", "--core"]),
+                         "rosmaster")
+
+    def test_children_of_a_process_tree(self):
+        table = {1: 0, 10: 1, 11: 10, 12: 10, 13: 11, 20: 1}
+        self.assertEqual(sorted(soak.children(10, table)), [11, 12, 13])
+        self.assertEqual(soak.children(13, table), [])
+        self.assertIn(os.getpid(), soak.children(os.getppid(), soak.process_table()))
+
+    def test_bad_arguments_are_refused(self):
+        for argv in (["--sim-seconds", "0"], ["--sim-seconds", "nan"], ["--period", "-1"],
+                     ["--warmup", "4000"], ["seed=3"]):
+            r = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "soak.py"),
+                                "--out", "/nonexistent/never"] + argv,
+                               capture_output=True, text=True, timeout=30)
+            self.assertEqual(r.returncode, 2, argv)
+            self.assertFalse(os.path.exists("/nonexistent/never"))
+
+
+if __name__ == "__main__":
+    unittest.main()
