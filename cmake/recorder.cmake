@@ -20,7 +20,7 @@ add_dependencies(pfc_flight_recorder_nodelet ${PROJECT_NAME}_generate_messages_c
 install(TARGETS pfc_flight_recorder_nodelet pfc_recorder pfc_recorder_config
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
-install(PROGRAMS scripts/sweep scripts/soak.py DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(PROGRAMS scripts/soak.py scripts/sweep DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY scripts/sweep_lib DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 pfc_add_gtest(test_recorder
