@@ -3,7 +3,8 @@
 # writes out/sweep/faults/fault_matrix.md (the table in the README). Faults start in a steady
 # phase: the hover at 7 s (hover window 6-10 s, the step at 12 s), the transport at 10.5 s (the
 # lift hold of config/scenarios/transport_faults.yaml, 8.96-16.96 s). Vehicle faults hit the
-# hover's only vehicle and the transport's slave (firefly2); wire_break the slave's wire.
+# hover's only vehicle and the transport's slave (firefly2); wire_break and wire_snag the slave's
+# wire. wind is permanent from its start (a constant 2 m/s along +x: the launch line's direction).
 scenarios: [hover, transport]
 seeds: [1]
 timeout: 900
@@ -60,4 +61,17 @@ cases:
     scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
     fault: wire_break
     fault_start: {transport: 10.5}
+    fault_target: {transport: wire2}
+  wind_2ms:
+    scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
+    fault: wind
+    fault_start: {hover: 7.0, transport: 10.5}
+    fault_magnitude: 2.0
+    fault_target: {hover: firefly1, transport: firefly2}
+  wire_snag_0.5s:
+    only: [transport]
+    scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
+    fault: wire_snag
+    fault_start: {transport: 10.5}
+    fault_duration: 0.5
     fault_target: {transport: wire2}

@@ -9,7 +9,7 @@
 namespace passive_force_control::sim {
 namespace {
 
-constexpr std::array<std::pair<FaultKind, const char*>, 8> kNames{{
+constexpr std::array<std::pair<FaultKind, const char*>, 10> kNames{{
     {FaultKind::kGust, "gust"},
     {FaultKind::kRotorEfficiency, "rotor_efficiency"},
     {FaultKind::kRotorFailure, "rotor_failure"},
@@ -18,6 +18,8 @@ constexpr std::array<std::pair<FaultKind, const char*>, 8> kNames{{
     {FaultKind::kWireBreak, "wire_break"},
     {FaultKind::kLcmLoss, "lcm_loss"},
     {FaultKind::kLcmDelay, "lcm_delay"},
+    {FaultKind::kWind, "wind"},
+    {FaultKind::kWireSnag, "wire_snag"},
 }};
 
 constexpr double kMaxGust = 50.0;  // N: several times the Firefly's weight
@@ -118,8 +120,17 @@ void FaultConfig::validate() const {
       require(magnitude == 0.0, "magnitude", "has no meaning for wire_break");
       require(duration == 0.0, "duration", "must be 0: a broken wire stays broken");
       break;
+    case FaultKind::kWind:
+      require(magnitude >= 0.0 && magnitude <= kMaxWind, "magnitude",
+              "must be in [0, 15] m/s (the wind speed)");
+      break;
+    case FaultKind::kWireSnag:
+      require(magnitude == 0.0, "magnitude", "has no meaning for wire_snag");
+      require(duration > 0.0 && duration <= kMaxSnag, "duration",
+              "must be in (0, 60] s: a snag holds the payload for a while, then lets go");
+      break;
   }
-  if (kind == FaultKind::kGust || kind == FaultKind::kOdometryJump) {
+  if (kind == FaultKind::kGust || kind == FaultKind::kOdometryJump || kind == FaultKind::kWind) {
     require(direction.allFinite() && direction.norm() > 1e-9, "direction",
             "must be a finite, non-zero vector");
   }

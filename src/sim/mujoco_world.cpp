@@ -35,6 +35,12 @@ constexpr std::uint64_t kImuStream = 4000;
 constexpr std::uint64_t kForceSensorStream = 5000;
 constexpr double kBatterySagPeriod = 600.0;  // s: battery_sag is the loss per 10 minutes
 constexpr double kSampleTolerance = 1e-9;    // s, for sample schedules on the 1 ms grid
+// wire_snag: the spring-damper that holds the wire's payload end at its place. Stiff enough that
+// a vehicle's full pull (~20 N) moves it by 4 mm; critically damped for the 0.37 kg payload, and
+// D dt / m < 1 for the smallest effective mass at a tube's end (~0.09 kg), so the explicit
+// 1 kHz step stays stable.
+constexpr double kSnagStiffness = 5000.0;  // N/m
+constexpr double kSnagDamping = 50.0;      // N s/m
 
 std::string objectName(const mjModel* m, int type, int id, const char* fallback) {
   const char* name = mj_id2name(m, type, id);
@@ -115,6 +121,15 @@ struct Wire {
   bool broken = false;     // wire_break fault: no tension from then on
 };
 
+/// A wire_snag fault's hold: the site at the wire's payload end, its body (free-floating,
+/// not a vehicle), and where the snag caught it.
+struct Snag {
+  int site = -1;  // -1: the fault is not a wire_snag
+  int body = -1;
+  bool holding = false;
+  Eigen::Vector3d anchor = Eigen::Vector3d::Zero();
+};
+
 }  // namespace
 
 class MujocoWorld::Impl {
@@ -138,6 +153,8 @@ class MujocoWorld::Impl {
   void setInitialState();
   void setUpFaults();
   void applyFaults(double time);
+  void applySnags(double time);
+  Snag snagOf(int wire, const std::string& key) const;
   void updateOdometryFaults(double time);
 
   model::RigidBodyState readState(const Vehicle& v) const;
@@ -176,7 +193,8 @@ class MujocoWorld::Impl {
   WorldCounters counters_;
   std::uint64_t warnings_seen_ = 0;
   FaultSchedule faults_;
-  std::vector<int> fault_targets_;  // per fault: vehicle index, or wire index (wire_break)
+  std::vector<int> fault_targets_;  // per fault: vehicle index, or wire index (wire faults)
+  std::vector<Snag> snags_;         // per fault (site -1 unless a wire_snag)
 };
 
 MujocoWorld::Impl::Impl(const WorldConfig& config) : config_(config) {
@@ -202,7 +220,7 @@ void MujocoWorld::Impl::setUpFaults() {
     const FaultConfig& f = config_.faults[i];
     const std::string key = "faults[" + std::to_string(i) + "].target '" + f.target + "'";
     int target = -1;
-    if (f.kind == FaultKind::kWireBreak) {
+    if (targetsWire(f.kind)) {
       for (std::size_t w = 0; w < wires_.size(); ++w) {
         const std::string name = objectName(model_, mjOBJ_TENDON, wires_[w].tendon, "tendon");
         if (f.target.empty() ? w == 0 : name == f.target) target = static_cast<int>(w);
@@ -217,13 +235,73 @@ void MujocoWorld::Impl::setUpFaults() {
       if (target < 0) throw MujocoError(key + ": not a vehicle of this world");
     }
     fault_targets_.push_back(target);
+    snags_.push_back(f.kind == FaultKind::kWireSnag ? snagOf(target, key) : Snag{});
+  }
+}
+
+Snag MujocoWorld::Impl::snagOf(int wire, const std::string& key) const {
+  // The payload end: the last site on the wire's path (a wire runs from a vehicle's bottom
+  // site to the payload in every scene). Only a free body can be held by a force.
+  const int tendon = wires_[wire].tendon;
+  const int last = model_->tendon_adr[tendon] + model_->tendon_num[tendon] - 1;
+  if (model_->wrap_type[last] != mjWRAP_SITE) {
+    throw MujocoError(key + ": wire_snag needs a wire that ends at a site");
+  }
+  Snag snag;
+  snag.site = model_->wrap_objid[last];
+  snag.body = model_->site_bodyid[snag.site];
+  const bool free_body = snag.body > 0 && model_->body_jntnum[snag.body] == 1 &&
+                         model_->jnt_type[model_->body_jntadr[snag.body]] == mjJNT_FREE &&
+                         model_->body_mocapid[snag.body] < 0;
+  const bool vehicle = std::any_of(vehicles_.begin(), vehicles_.end(),
+                                   [&snag](const Vehicle& v) { return v.body == snag.body; });
+  if (!free_body || vehicle) {
+    throw MujocoError(key + ": wire_snag needs a wire whose last site is on a free body (the " +
+                      "payload), not on a vehicle, a mocap body or the world");
+  }
+  return snag;
+}
+
+void MujocoWorld::Impl::applySnags(double time) {
+  // At the state mj_step1 just computed: F = K (anchor - p) - D v at the held site, applied
+  // at the body's centre of mass with its moment. The snag bodies are free bodies nobody else
+  // pushes, so the world owns their xfrc_applied: zero unless a snag holds them.
+  for (const Snag& snag : snags_) {
+    if (snag.site >= 0) std::fill_n(data_->xfrc_applied + 6 * snag.body, 6, 0.0);
+  }
+  const std::vector<FaultConfig>& faults = faults_.faults();
+  for (std::size_t i = 0; i < snags_.size(); ++i) {
+    Snag& snag = snags_[i];
+    if (snag.site < 0) continue;
+    const double* x = data_->site_xpos + 3 * snag.site;
+    const Eigen::Vector3d p(x[0], x[1], x[2]);
+    if (!faults[i].activeAt(time)) {
+      snag.holding = false;
+      continue;
+    }
+    if (!snag.holding) {
+      snag.holding = true;
+      snag.anchor = p;
+    }
+    std::array<double, 6> vel{};  // [angular; linear], world orientation, at the site
+    mj_objectVelocity(model_, data_, mjOBJ_SITE, snag.site, vel.data(), 0);
+    const Eigen::Vector3d f =
+        kSnagStiffness * (snag.anchor - p) - kSnagDamping * Eigen::Vector3d(vel[3], vel[4], vel[5]);
+    const double* c = data_->xipos + 3 * snag.body;
+    const Eigen::Vector3d torque = (p - Eigen::Vector3d(c[0], c[1], c[2])).cross(f);
+    double* xfrc = data_->xfrc_applied + 6 * snag.body;
+    for (int k = 0; k < 3; ++k) {
+      xfrc[k] += f[k];
+      xfrc[3 + k] += torque[k];
+    }
   }
 }
 
 void MujocoWorld::Impl::applyFaults(double time) {
-  // Physical faults at the start of a physics step: gusts add to the vehicles' external
-  // force (after applyActors reset it), rotor faults set each vehicle's rotor factors, a
-  // wire break switches the tendon's limit off for good.
+  // Physical faults at the start of a physics step: gusts and wind add to the vehicles'
+  // external force (after applyActors reset it), rotor faults set each vehicle's rotor
+  // factors, a wire break switches the tendon's limit off for good. (A snag holds its payload
+  // after mj_step1: applySnags.)
   for (Vehicle& v : vehicles_) {
     v.rotor_efficiency.setOnes();
     v.rotor_failed.fill(false);
@@ -237,6 +315,19 @@ void MujocoWorld::Impl::applyFaults(double time) {
       case FaultKind::kGust:
         vehicles_[target].wind += f.magnitude * f.direction.normalized();
         break;
+      case FaultKind::kWind: {
+        // The rotor drag the world already applies (RotorForces::rotorDrag), on the velocity
+        // relative to the moving air instead of over ground: the difference is the wind's
+        // force, counted in the truth like a gust. Rotor speeds of the last physics step.
+        Vehicle& v = vehicles_[target];
+        const model::RigidBodyState s = readState(v);
+        const Eigen::Matrix3d r = s.orientation.toRotationMatrix();
+        const Eigen::Vector3d v_body = r.transpose() * s.velocity;
+        const Eigen::Vector3d wind_body = r.transpose() * (f.magnitude * f.direction.normalized());
+        const model::RotorVector& n = v.motors.speeds();
+        v.wind += r * (v.forces.rotorDrag(v_body - wind_body, n) - v.forces.rotorDrag(v_body, n));
+        break;
+      }
       case FaultKind::kRotorEfficiency:
         vehicles_[target].rotor_efficiency[f.rotor] *= f.magnitude;
         break;
@@ -258,6 +349,8 @@ void MujocoWorld::Impl::applyFaults(double time) {
       case FaultKind::kLcmLoss:
       case FaultKind::kLcmDelay:
         break;  // the estimator output and the link: updateOdometryFaults
+      case FaultKind::kWireSnag:
+        break;  // after mj_step1: applySnags
     }
   }
 }
@@ -619,6 +712,7 @@ void MujocoWorld::Impl::physicsStep() {
   applyFaults(time);
   mj_step1(model_, data_);
   applyArms(time);
+  applySnags(time);
   applyElasticWires();
   const double thrust_scale = 1.0 - config_.battery_sag * time / kBatterySagPeriod;
   for (Vehicle& v : vehicles_) {

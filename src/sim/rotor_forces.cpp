@@ -17,7 +17,6 @@ BodyWrench RotorForces::wrench(const Eigen::Vector3d& v_body, const Eigen::Vecto
   BodyWrench w;
   const Eigen::Vector3d z(0.0, 0.0, 1.0);
   Eigen::Vector3d momentum = Eigen::Vector3d::Zero();
-  double speed_sum = 0.0;
   for (int i = 0; i < model::kRotorCount; ++i) {
     const double thrust = thrust_scale_ * efficiency_[i] * params_.thrust_constant * n[i] * n[i];
     const Eigen::Vector3d f = thrust * z;
@@ -26,12 +25,18 @@ BodyWrench RotorForces::wrench(const Eigen::Vector3d& v_body, const Eigen::Vecto
     // A rotor spinning +z (counter-clockwise) is driven against air drag: reaction -z.
     w.torque -= params_.rotor_directions[i] * params_.moment_constant * thrust * z;
     momentum += params_.rotor_inertia * params_.rotor_directions[i] * n[i] * z;
-    speed_sum += std::abs(n[i]);
   }
   // Euler's equation of body + spinning rotors: J w' = tau - w x (J w) - w x h.
   w.torque -= omega.cross(momentum);
-  w.force += -params_.drag_coefficient * speed_sum * Eigen::Vector3d(v_body.x(), v_body.y(), 0.0);
+  w.force += rotorDrag(v_body, n);
   return w;
+}
+
+Eigen::Vector3d RotorForces::rotorDrag(const Eigen::Vector3d& v_air,
+                                       const model::RotorVector& n) const {
+  double speed_sum = 0.0;
+  for (int i = 0; i < model::kRotorCount; ++i) speed_sum += std::abs(n[i]);
+  return -params_.drag_coefficient * speed_sum * Eigen::Vector3d(v_air.x(), v_air.y(), 0.0);
 }
 
 FirstOrderMotors::FirstOrderMotors(double time_constant, double max_speed, double dt)

@@ -63,8 +63,9 @@ TEST(FaultSchedule, ParsesEveryField) {
   EXPECT_EQ(f.target, "firefly2");
   EXPECT_EQ(f.direction, Eigen::Vector3d(0, 1, 0));
   EXPECT_EQ(parse("{name: rotor_failure, rotor: 3}").rotor, 3);
-  for (const char* name : {"gust", "rotor_efficiency", "rotor_failure", "odometry_dropout",
-                           "odometry_jump", "wire_break", "lcm_loss", "lcm_delay"}) {
+  for (const char* name :
+       {"gust", "rotor_efficiency", "rotor_failure", "odometry_dropout", "odometry_jump",
+        "wire_break", "lcm_loss", "lcm_delay", "wind", "wire_snag"}) {
     FaultKind kind;
     ASSERT_TRUE(faultKindFromString(name, &kind)) << name;
     EXPECT_STREQ(toString(kind), name);
@@ -99,6 +100,20 @@ TEST(FaultSchedule, BadEntriesAreRefusedNamingTheKey) {
   EXPECT_EQ(refusedKey("{name: lcm_loss, magnitude: 1}"), "(accepted)");
   EXPECT_EQ(refusedKey("{name: lcm_loss, magnitude: 0.1, duration: 1}"), "(accepted)");
   EXPECT_EQ(refusedKey("{name: lcm_delay, magnitude: 0.2, duration: 1}"), "(accepted)");
+  EXPECT_EQ(refusedKey("{name: wind, magnitude: 16}"), "faults[0].magnitude");
+  EXPECT_EQ(refusedKey("{name: wind, magnitude: -0.5}"), "faults[0].magnitude");
+  EXPECT_EQ(refusedKey("{name: wind, magnitude: .inf}"), "faults[0].magnitude");
+  EXPECT_EQ(refusedKey("{name: wind, magnitude: 2, direction: [0, 0, 0]}"), "faults[0].direction");
+  EXPECT_EQ(refusedKey("{name: wind, magnitude: 2, direction: [1, .nan, 0]}"),
+            "faults[0].direction");
+  EXPECT_EQ(refusedKey("{name: wind, magnitude: 2, direction: [1, 0]}"), "faults[0].direction");
+  EXPECT_EQ(refusedKey("{name: wind, magnitude: 2, start: -1}"), "faults[0].start");
+  EXPECT_EQ(refusedKey("{name: wind, magnitude: 15, direction: [0, 1, 0]}"), "(accepted)");
+  EXPECT_EQ(refusedKey("{name: wire_snag, duration: 0.5, magnitude: 1}"), "faults[0].magnitude");
+  EXPECT_EQ(refusedKey("{name: wire_snag}"), "faults[0].duration");  // 0: it must let go
+  EXPECT_EQ(refusedKey("{name: wire_snag, duration: 61}"), "faults[0].duration");
+  EXPECT_EQ(refusedKey("{name: wire_snag, duration: .nan}"), "faults[0].duration");
+  EXPECT_EQ(refusedKey("{name: wire_snag, duration: 0.5, target: wire2}"), "(accepted)");
   EXPECT_EQ(refusedKey("{name: gust, magnitude: abc}"), "faults[0].magnitude");
   EXPECT_EQ(refusedKey("{name: gust, magnitude: 3}"), "(accepted)");
 }
@@ -158,6 +173,29 @@ TEST(FaultSchedule, UnknownTargetIsRefusedByTheWorld) {
   c.faults[0].magnitude = 0.0;
   c.faults[0].target = "no_such_wire";
   EXPECT_THROW(MujocoWorld world(c), MujocoError);
+  c.faults[0].kind = FaultKind::kWind;
+  c.faults[0].magnitude = 2.0;
+  c.faults[0].target = "firefly9";
+  EXPECT_THROW(MujocoWorld world(c), MujocoError);
+  c.faults[0].kind = FaultKind::kWireSnag;
+  c.faults[0].magnitude = 0.0;
+  c.faults[0].duration = 0.5;
+  c.faults[0].target = "no_such_wire";
+  EXPECT_THROW(MujocoWorld world(c), MujocoError);
+  // probe_wire ends at a mocap hook: nothing a snag could hold.
+  c.faults[0].target = "probe_wire";
+  EXPECT_THROW(
+      {
+        try {
+          MujocoWorld world(c);
+        } catch (const MujocoError& e) {
+          EXPECT_NE(std::string(e.what()).find("free body"), std::string::npos) << e.what();
+          throw;
+        }
+      },
+      MujocoError);
+  c.faults[0].target = "crane_wire";  // ends at the free weight
+  EXPECT_NO_THROW(MujocoWorld world(c));
 }
 
 // One vehicle hovering at its start under the simple position controller on its state
@@ -227,6 +265,104 @@ TEST(Faults, GustPushesTheVehicleForItsDuration) {
   // ~ 0.4 m steady state).
   EXPECT_GT(gust.position[140].y() - ideal.position[140].y(), 0.2);
   EXPECT_LT(ideal.max_deviation, 0.02);
+}
+
+TEST(Faults, WindDragsTheVehicleThroughItsRotorDrag) {
+  // 2 m/s along +x from 0.5 s to 2.5 s on the hovering vehicle.
+  const WorldConfig windy =
+      withFault(hoverConfig(), FaultKind::kWind, 0.5, 2.0, 2.0, Eigen::Vector3d(3, 0, 0));
+  MujocoWorld world(windy);
+  const HoverRun ideal = hover(hoverConfig(), 300);
+  SimplePositionController control(world.nominalParameters().totalMass());
+  const Eigen::Vector3d reference = world.groundTruth().vehicles[0].state.position;
+  const double k_drag = world.trueParameters(0).drag_coefficient;
+  double windward_force = 0.0;
+  for (int k = 0; k < 300; ++k) {
+    const StateEstimate& est = world.stateEstimate(0);
+    world.setCommand(0, control.command(est, reference, Eigen::Vector3d::Zero()), est.stamp);
+    world.stepControlPeriod();
+    const VehicleTruth& t = world.groundTruth().vehicles[0];
+    const double time = world.time();
+    // The documented force: F = R k_drag sum|n_i| [w_Bx, w_By, 0], w_B = R^T w (world.h).
+    const Eigen::Matrix3d r = t.state.orientation.toRotationMatrix();
+    const Eigen::Vector3d w_body = r.transpose() * Eigen::Vector3d(2.0, 0.0, 0.0);
+    const Eigen::Vector3d expected =
+        r * (k_drag * t.rotor_speeds.cwiseAbs().sum() * Eigen::Vector3d(w_body.x(), w_body.y(), 0));
+    // The schedule's own rule (on the accumulated world time; FaultSchedule tests it).
+    const bool in_wind = windy.faults[0].activeAt(time);
+    const Eigen::Vector3d reported = t.external_wrench_instant.force;
+    if (in_wind) {
+      EXPECT_NEAR((reported - expected).norm(), 0.0, 1e-9) << "t = " << time;
+    } else {
+      EXPECT_NEAR(reported.norm(), 0.0, 1e-9) << "t = " << time;
+    }
+    if (k < 45) {
+      EXPECT_EQ(t.state.position, ideal.position[k]) << "t = " << time;
+    }
+    if (k == 200) windward_force = t.external_wrench.force.x();
+    if (k == 240) {
+      // Pushed downwind against the controller (0.52 N / (4 1/s^2 * 1.7 kg) ~ 8 cm steady).
+      EXPECT_GT(t.state.position.x() - ideal.position[k].x(), 0.04);
+    }
+  }
+  // At hover, 6 rotors at ~ 540 rad/s: ~ 0.26 N/(m/s) (docs/faults.md): ~ 0.52 N at 2 m/s (the
+  // period mean, also what a wrench estimator sees).
+  const double hover_speed = world.trueParameters(0).hoverRotorSpeed();
+  EXPECT_NEAR(windward_force, 6.0 * k_drag * hover_speed * 2.0, 0.03);
+  EXPECT_GT(windward_force, 0.5);
+  EXPECT_LT(windward_force, 0.7);
+  RecordProperty("windward_force_N", std::to_string(windward_force));
+}
+
+TEST(Faults, WireSnagHoldsThePayloadEndThenLetsGo) {
+  // The 0.4 kg weight hangs from the vehicle; at 2 s the vehicle is asked to climb 0.3 m. A
+  // snag from 2 s to 2.5 s holds the weight where it hangs: the wire pulls on it instead.
+  const auto run = [](bool snag, std::vector<Eigen::Vector3d>* weight_path,
+                      std::vector<double>* tension) {
+    WorldConfig c = testSceneConfig("hanging_weight.xml");
+    if (snag) {
+      FaultConfig f;
+      f.kind = FaultKind::kWireSnag;
+      f.start = 2.0;
+      f.duration = 0.5;
+      f.target = "hang_wire";
+      c.faults.push_back(f);
+    }
+    MujocoWorld world(c);
+    const int weight = mj_name2id(world.mujocoModel(), mjOBJ_BODY, "weight");
+    SimplePositionController control(world.nominalParameters().totalMass() + 0.4);
+    const Eigen::Vector3d start = world.groundTruth().vehicles[0].state.position;
+    for (int k = 0; k < 320; ++k) {
+      const StateEstimate& est = world.stateEstimate(0);
+      const Eigen::Vector3d reference =
+          start +
+          (world.time() >= 2.0 - 1e-9 ? Eigen::Vector3d(0, 0, 0.3) : Eigen::Vector3d::Zero());
+      world.setCommand(0, control.command(est, reference, Eigen::Vector3d::Zero()), est.stamp);
+      world.stepControlPeriod();
+      const double* x = world.mujocoData()->xpos + 3 * weight;
+      weight_path->emplace_back(x[0], x[1], x[2]);
+      tension->push_back(world.groundTruth().wires[0].tension);
+    }
+  };
+  std::vector<Eigen::Vector3d> free_path, held_path;
+  std::vector<double> free_tension, held_tension;
+  run(false, &free_path, &free_tension);
+  run(true, &held_path, &held_tension);
+  const int caught = 199;                                   // step 199 ends at t = 2.0 s
+  EXPECT_EQ(held_path[caught - 1], free_path[caught - 1]);  // one run until the snag
+  double held_motion = 0.0, free_motion = 0.0, max_held_tension = 0.0;
+  for (int k = caught; k < 249; ++k) {  // t in (2.0, 2.5)
+    held_motion = std::max(held_motion, (held_path[k] - held_path[caught]).norm());
+    free_motion = std::max(free_motion, (free_path[k] - free_path[caught]).norm());
+    max_held_tension = std::max(max_held_tension, held_tension[k]);
+  }
+  EXPECT_LT(held_motion, 0.01);  // held in place (< 1 cm) ...
+  EXPECT_GT(free_motion, 0.05);  // ... where the free weight follows the climbing vehicle
+  // The vehicle pulls on the held weight: the wire carries more than its 3.9 N weight.
+  EXPECT_GT(max_held_tension, 0.4 * 9.81 + 1.0);
+  EXPECT_NEAR(held_tension[caught - 1], 0.4 * 9.81, 0.5);
+  // Released at 2.5 s, it moves again (up, after the vehicle).
+  EXPECT_GT(held_path[319].z() - held_path[caught].z(), 0.05);
 }
 
 TEST(Faults, RotorEfficiencyLowersOneRotorsThrust) {

@@ -19,6 +19,8 @@ enum class FaultKind {
   kWireBreak,        // the wire (tendon) `target` fails: no tension from then on
   kLcmLoss,          // each state / command of the target is lost with probability `magnitude`
   kLcmDelay,         // the target's commands are applied `magnitude` s late
+  kWind,             // air moving at `magnitude` m/s along `direction`: drag on the target
+  kWireSnag,         // the payload end of wire `target` is held where it was for `duration` s
 };
 
 const char* toString(FaultKind kind);
@@ -31,10 +33,11 @@ struct FaultConfig {
   FaultKind kind = FaultKind::kGust;
   double start = 0.0;     // s, world time
   double duration = 0.0;  // s; 0 = permanent
-  /// N (gust), fraction (rotor_efficiency, lcm_loss), m (odometry_jump), s (lcm_delay)
+  /// N (gust), fraction (rotor_efficiency, lcm_loss), m (odometry_jump), s (lcm_delay),
+  /// m/s (wind)
   double magnitude = 0.0;
-  /// Vehicle name ("" = the first vehicle), or for wire_break the wire's tendon ("" = the
-  /// first wire).
+  /// Vehicle name ("" = the first vehicle), or for wire_break and wire_snag the wire's tendon
+  /// ("" = the first wire).
   std::string target;
   Eigen::Vector3d direction = Eigen::Vector3d::UnitX();  // world frame, normalised on use
   int rotor = 0;                                         // 0..5, rotor faults
@@ -47,10 +50,16 @@ struct FaultConfig {
   void validate() const;
 };
 
-/// Which faults are active at a time: a pure function of the list and t, so that the
-/// schedule is deterministic and the same in every run with the same config.
 /// The longest lcm_delay (s).
 constexpr double kMaxLcmDelay = 5.0;
+/// The strongest wind (m/s).
+constexpr double kMaxWind = 15.0;
+/// The longest wire_snag (s).
+constexpr double kMaxSnag = 60.0;
+/// Whether a fault acts on a wire (its target names a tendon) rather than on a vehicle.
+inline bool targetsWire(FaultKind kind) {
+  return kind == FaultKind::kWireBreak || kind == FaultKind::kWireSnag;
+}
 
 /// Which way a packet travels on the LCM link.
 enum class LinkDirection { kState = 0, kCommand = 1 };
@@ -68,6 +77,8 @@ struct LinkFaults {
   double command_delay = 0.0;  // s: the answer to this step is applied this much later
 };
 
+/// Which faults are active at a time: a pure function of the list and t, so that the
+/// schedule is deterministic and the same in every run with the same config.
 class FaultSchedule {
  public:
   FaultSchedule() = default;

@@ -24,6 +24,11 @@ class RotorForces {
 
   BodyWrench wrench(const Eigen::Vector3d& velocity_body, const Eigen::Vector3d& angular_velocity,
                     const model::RotorVector& rotor_speeds) const;
+  /// Rotor drag (body frame) at a velocity of the body relative to the air (body frame):
+  /// -k_drag sum|n_i| [v_x, v_y, 0] (RotorS gazebo_motor_model; docs/sim.md). wrench() applies
+  /// it at the body's velocity over ground (still air); the wind fault adds the difference.
+  Eigen::Vector3d rotorDrag(const Eigen::Vector3d& air_velocity_body,
+                            const model::RotorVector& rotor_speeds) const;
 
   const Eigen::Vector3d& rotorPosition(int i) const { return positions_[i]; }
   /// Battery sag: the thrust (and with it the drag moment) per n^2 is scaled by `scale`.
