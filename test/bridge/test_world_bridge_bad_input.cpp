@@ -412,6 +412,9 @@ TEST(WorldBadInput, BadFaultOverrideIsRefusedNamingTheKey) {
       {{{"fault", "lcm_loss"}}, {{"fault_magnitude", 1.5}}, "fault_magnitude"},
       {{{"fault", "lcm_loss"}}, {{"fault_magnitude", -0.1}}, "fault_magnitude"},
       {{{"fault", "lcm_delay"}}, {{"fault_magnitude", -0.2}}, "fault_magnitude"},
+      {{{"fault", "wind"}}, {{"fault_magnitude", 20.0}}, "fault_magnitude"},
+      {{{"fault", "wind"}}, {{"fault_magnitude", -2.0}}, "fault_magnitude"},
+      {{{"fault", "wire_snag"}}, {{"fault_start", 1.0}}, "fault_duration"},
   };
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const std::string name = "/bad_fault_world_" + std::to_string(i);
