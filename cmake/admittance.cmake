@@ -26,9 +26,15 @@ install(TARGETS pfc_admittance
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION})
 
 # --- nodelet ------------------------------------------------------------------------------------
+# Its per-message work on the chain without roscpp (static: carried by the nodelet, linked by
+# test_nodelet_steps_no_allocation).
+add_library(pfc_admittance_step STATIC src/nodelets/admittance_step.cpp)
+set_target_properties(pfc_admittance_step PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(pfc_admittance_step pfc_admittance pfc_model ${catkin_LIBRARIES})
 add_library(pfc_admittance_nodelet src/nodelets/admittance_controller_nodelet.cpp
   src/nodelets/admittance_status_message.cpp)
-target_link_libraries(pfc_admittance_nodelet pfc_admittance pfc_nodelet_support ${catkin_LIBRARIES})
+target_link_libraries(pfc_admittance_nodelet pfc_admittance_step pfc_admittance
+  pfc_nodelet_support ${catkin_LIBRARIES})
 add_dependencies(pfc_admittance_nodelet ${PROJECT_NAME}_generate_messages_cpp)
 install(TARGETS pfc_admittance_nodelet
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

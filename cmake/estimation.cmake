@@ -46,10 +46,17 @@ pfc_add_gtest(test_estimator_no_allocation
 pfc_add_benchmark(bench_estimator SOURCES benchmarks/bench_estimator.cpp LIBRARIES pfc_estimation)
 
 # ForceEstimator nodelet (thin wrapper; target name fixed by nodelets.xml).
+# Its per-message work without roscpp (conversion + core step + output message), static so
+# that the nodelet carries it and test_nodelet_steps_no_allocation links it.
+add_library(pfc_force_estimator_step STATIC src/nodelets/force_estimator_step.cpp)
+set_target_properties(pfc_force_estimator_step PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(pfc_force_estimator_step pfc_estimation pfc_nodelet_support
+  ${catkin_LIBRARIES})
+add_dependencies(pfc_force_estimator_step ${PROJECT_NAME}_generate_messages_cpp)
 add_library(pfc_force_estimator_nodelet src/nodelets/force_estimator_nodelet.cpp
   src/nodelets/force_estimator_status_message.cpp)
-target_link_libraries(pfc_force_estimator_nodelet pfc_estimation pfc_nodelet_support
-  ${catkin_LIBRARIES})
+target_link_libraries(pfc_force_estimator_nodelet pfc_force_estimator_step pfc_estimation
+  pfc_nodelet_support ${catkin_LIBRARIES})
 add_dependencies(pfc_force_estimator_nodelet ${PROJECT_NAME}_generate_messages_cpp)
 install(TARGETS pfc_force_estimator_nodelet
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}

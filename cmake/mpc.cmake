@@ -54,9 +54,17 @@ pfc_add_gtest(test_linear_mpc_allocation
 pfc_add_benchmark(bench_mpc SOURCES benchmarks/bench_mpc.cpp LIBRARIES pfc_linear_mpc)
 
 # --- nodelet ------------------------------------------------------------------------------------
+# Its per-message work on the chain without roscpp and its messages (static: carried by the
+# nodelet, linked by test_nodelet_steps_no_allocation).
+add_library(pfc_linear_mpc_step STATIC src/nodelets/linear_mpc_messages.cpp
+  src/nodelets/linear_mpc_step.cpp)
+set_target_properties(pfc_linear_mpc_step PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_link_libraries(pfc_linear_mpc_step pfc_linear_mpc pfc_nodelet_support ${catkin_LIBRARIES})
+add_dependencies(pfc_linear_mpc_step ${PROJECT_NAME}_generate_messages_cpp)
 add_library(pfc_linear_mpc_nodelet src/nodelets/linear_mpc_configuration.cpp
-  src/nodelets/linear_mpc_messages.cpp src/nodelets/linear_mpc_nodelet.cpp)
-target_link_libraries(pfc_linear_mpc_nodelet pfc_linear_mpc pfc_nodelet_support ${catkin_LIBRARIES})
+  src/nodelets/linear_mpc_nodelet.cpp)
+target_link_libraries(pfc_linear_mpc_nodelet pfc_linear_mpc_step pfc_linear_mpc
+  pfc_nodelet_support ${catkin_LIBRARIES})
 add_dependencies(pfc_linear_mpc_nodelet ${PROJECT_NAME}_generate_messages_cpp)
 
 install(TARGETS pfc_linear_mpc pfc_linear_mpc_nodelet

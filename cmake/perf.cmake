@@ -26,3 +26,15 @@ if(TARGET pfc_estimation)
     SOURCES test/estimation/test_usque_regression.cpp
     LIBRARIES pfc_estimation)
 endif()
+
+# The chain nodelets' per-message work (conversion + core step + output message) allocates
+# nothing once warm.
+if(TARGET pfc_force_estimator_step AND TARGET pfc_admittance_step AND TARGET pfc_linear_mpc_step)
+  pfc_add_gtest(test_nodelet_steps_no_allocation
+    SOURCES test/perf/test_nodelet_steps_no_allocation.cpp
+    LIBRARIES pfc_force_estimator_step pfc_admittance_step pfc_linear_mpc_step)
+  if(TARGET test_nodelet_steps_no_allocation)
+    target_include_directories(test_nodelet_steps_no_allocation PRIVATE
+      ${PROJECT_SOURCE_DIR}/src/nodelets)
+  endif()
+endif()

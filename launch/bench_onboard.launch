@@ -13,11 +13,13 @@
   <arg name="warmup" default="5.0"/>
   <arg name="duration" default="25.0"/>
   <arg name="num_worker_threads" default="2"/>
+  <arg name="chain_queue" default="" doc="vehicle.launch chain_queue (docs/performance.md)"/>
 
   <include file="$(find passive_force_control)/launch/onboard.launch">
     <arg name="mav_name" value="$(arg mav_name)"/>
     <arg name="role" value="slave"/>
     <arg name="num_worker_threads" value="$(arg num_worker_threads)"/>
+    <arg name="chain_queue" value="$(arg chain_queue)"/>
   </include>
   <group ns="$(arg mav_name)">
     <node pkg="nodelet" type="nodelet" name="chain_probe"

@@ -12,6 +12,7 @@
   <arg name="command_topic" default="command/attitude_thrust" doc="passive_force_control/AttitudeThrust to the autopilot driver"/>
   <arg name="vehicle_config" default="$(find passive_force_control)/config/firefly.yaml"/>
   <arg name="num_worker_threads" default="2" doc="the manager's worker threads (docs/performance.md)"/>
+  <arg name="chain_queue" default="" doc="vehicle.launch chain_queue (docs/performance.md)"/>
   <arg name="estimator" default="vi" doc="the vehicle's state-estimate sensor: vi or mocap (ForceEstimator overlay)"/>
 
   <param name="use_sim_time" value="false"/>
@@ -25,5 +26,6 @@
     <arg name="vehicle_config" value="$(arg vehicle_config)"/>
     <arg name="estimator" value="$(arg estimator)"/>
     <arg name="num_worker_threads" value="$(arg num_worker_threads)"/>
+    <arg name="chain_queue" value="$(arg chain_queue)"/>
   </include>
 </launch>

@@ -29,6 +29,7 @@
   <arg name="chain" value="$(eval chain_lockstep and with_estimator and with_admittance)"/>
   <arg name="manager" default="$(arg mav_name)_manager"/>
   <arg name="num_worker_threads" default="2" doc="the manager's worker threads (docs/performance.md)"/>
+  <arg name="chain_queue" default="" doc="non-empty: the estimator, admittance and MPC serve their inputs and timers on one shared callback queue and thread of this name instead of the manager's worker threads (docs/performance.md); empty: the manager's"/>
   <arg name="record_bag" default="" doc="path of the vehicle's flight log (FlightRecorder, vehicle preset); empty = off"/>
   <!-- Driver-side topics (relative to the vehicle namespace); onboard.launch remaps them. -->
   <arg name="odometry_topic" default="odometry"/>
@@ -37,6 +38,7 @@
 
   <group ns="$(arg mav_name)">
     <param name="mav_name" value="$(arg mav_name)"/>
+    <param name="chain_callback_queue" value="$(arg chain_queue)"/>
     <remap from="odometry" to="$(arg odometry_topic)"/>
     <remap from="rotor_speeds" to="$(arg rotor_speeds_topic)"/>
     <remap from="command/attitude_thrust" to="$(arg command_topic)"/>

@@ -141,7 +141,7 @@ bool LinearMpc::setReference(const MpcReferencePoint& hold) {
       ReferenceCheck::kAccepted) {
     return false;
   }
-  reference_ = MpcReferenceTrajectory(hold);
+  reference_.setHold(hold);  // in place: no allocation per reference message
   return true;
 }
 

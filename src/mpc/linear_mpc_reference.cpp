@@ -45,9 +45,14 @@ bool referenceFromPose(const Eigen::Vector3d& position, const Eigen::Quaterniond
 }
 
 MpcReferenceTrajectory::MpcReferenceTrajectory(const MpcReferencePoint& hold) {
+  setHold(hold);
+}
+
+void MpcReferenceTrajectory::setHold(const MpcReferencePoint& hold) {
   MpcReferencePoint rest = hold;
   rest.velocity.setZero();
   rest.acceleration.setZero();
+  clear();  // keeps the capacity
   append(0.0, rest);
 }
 

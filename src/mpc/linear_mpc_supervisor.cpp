@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <utility>
 
 #include "passive_force_control/model/quaternion_utils.h"
 
@@ -33,8 +34,9 @@ std::array<std::pair<const char*, unsigned>, 8> SupervisorCounters::named() cons
 }
 
 LinearMpcSupervisor::LinearMpcSupervisor(const LinearMpcParameters& params,
-                                         const LinearMpcSafetyParameters& safety)
-    : params_(params), safety_(safety), mpc_(params) {
+                                         const LinearMpcSafetyParameters& safety,
+                                         std::unique_ptr<LinearMpcQpSolver> solver)
+    : params_(params), safety_(safety), mpc_(params, std::move(solver)) {
   safety_.validate();
 }
 

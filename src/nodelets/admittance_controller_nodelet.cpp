@@ -1,16 +1,15 @@
 // AdmittanceController: thin ROS wrapper of admittance::AdmittanceRunner (paper V).
 // external_wrench + desired_pose | desired_trajectory + odometry -> reference (one per wrench
 // sample), coupling (the MPC's), status, diagnostics; services ~engage, ~disengage, ~recalibrate,
-// ~reset. The logic is in the core; this file converts, publishes, logs, diagnoses. With
-// ~chain_lockstep every estimator step (force_estimator_status stamped k) gets exactly one
-// reference stamped k; the stale hold runs on those stamps (docs/bridge.md "Protocol").
+// ~reset. The logic is in the core (the wrench step: admittance_step.h); this file publishes,
+// logs, diagnoses. With ~chain_lockstep every estimator step (force_estimator_status stamped k)
+// gets exactly one reference stamped k; the stale hold runs on those stamps (docs/bridge.md).
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/WrenchStamped.h>
 #include <nav_msgs/Odometry.h>
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <std_srvs/Trigger.h>
-#include <tf2_eigen/tf2_eigen.h>
 #include <trajectory_msgs/MultiDOFJointTrajectory.h>
 
 #include <array>
@@ -23,12 +22,14 @@
 #include <vector>
 
 #include "admittance_status_message.h"
+#include "admittance_step.h"
 #include "passive_force_control/ForceEstimatorStatus.h"
 #include "passive_force_control/admittance/admittance_runner.h"
 #include "passive_force_control/model/parameter_error.h"
 #include "passive_force_control/model/quaternion_utils.h"
 #include "passive_force_control/nodelet_support/nodelet_support.h"
 #include "passive_force_control/nodelet_support/odometry_conversion.h"
+#include "passive_force_control/nodelet_support/shared_callback_queue.h"
 #include "passive_force_control/nodelet_support/trajectory_conversion.h"
 
 namespace passive_force_control {
@@ -76,26 +77,31 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
       return diagnostics_->refuse(why);
     }
     runner_ = std::make_unique<admittance::AdmittanceRunner>(parameters);
+    step_ = std::make_unique<AdmittanceStep>(runner_.get(), world_frame_, chain_lockstep_);
 
     reference_pub_ = nh.advertise<geometry_msgs::PoseStamped>("reference", 10);
     status_pub_ = nh.advertise<AdmittanceStatus>("status", 10);
     coupling_pub_ = nh.advertise<AdmittanceCoupling>("coupling", 10);
     const auto hints = ros::TransportHints().tcpNoDelay();
     using Self = AdmittanceControllerNodelet;
-    subs_.push_back(nh.subscribe("external_wrench", 10, &Self::onWrench, this, hints));
-    subs_.push_back(nh.subscribe("desired_pose", 10, &Self::onDesiredPose, this, hints));
-    subs_.push_back(nh.subscribe("desired_trajectory", 2, &Self::onDesiredTrajectory, this, hints));
-    subs_.push_back(nh.subscribe("odometry", 10, &Self::onOdometry, this, hints));
+    // Inputs and watchdog on the chain's shared queue if the launch names one.
+    ros::NodeHandle chain = support::chainNodeHandle(nh, &chain_queue_);
+    subs_.push_back(chain.subscribe("external_wrench", 10, &Self::onWrench, this, hints));
+    subs_.push_back(chain.subscribe("desired_pose", 10, &Self::onDesiredPose, this, hints));
+    subs_.push_back(
+        chain.subscribe("desired_trajectory", 2, &Self::onDesiredTrajectory, this, hints));
+    subs_.push_back(chain.subscribe("odometry", 10, &Self::onOdometry, this, hints));
     if (chain_lockstep_) {
       subs_.push_back(
-          nh.subscribe("force_estimator_status", 10, &Self::onEstimatorStep, this, hints));
+          chain.subscribe("force_estimator_status", 10, &Self::onEstimatorStep, this, hints));
     }
     for (const admittance::AdmittanceCommand c : admittance::kAdmittanceCommands) {
       services_.push_back(pnh.advertiseService<Trigger::Request, Trigger::Response>(
           admittance::toString(c),
           [this, c](Trigger::Request&, Trigger::Response& res) { return onCommand(c, res); }));
     }
-    watchdog_ = nh.createTimer(ros::Duration(parameters.controlPeriod()), &Self::onWatchdog, this);
+    watchdog_ =
+        chain.createTimer(ros::Duration(parameters.controlPeriod()), &Self::onWatchdog, this);
     NODELET_DEBUG("AdmittanceController %s: %s, %s%s%s", mav_.c_str(), source.c_str(),
                   parameters.summary().c_str(),
                   chain_lockstep_ ? "; chain lockstep: one reference per estimator step" : "",
@@ -105,17 +111,12 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
   void onWrench(const geometry_msgs::WrenchStamped::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
     if (!inWorld(msg->header.frame_id, "external_wrench", Input::kWrench)) return;
-    const auto& f = msg->wrench.force;
-    // In the chain the arrival time is the stamp: the hold must not depend on the load.
-    const double stamp = msg->header.stamp.toSec();
-    const admittance::AdmittanceWrenchOutcome out =
-        runner_->addWrench(stamp, Eigen::Vector4d(f.x, f.y, f.z, msg->wrench.torque.z),
-                           chain_lockstep_ ? stamp : ros::Time::now().toSec());
-    log(out.log);
-    if (out.result == admittance::AdmittanceWrenchResult::kStepped) {
-      publish(msg->header.stamp, out.reference);
-      answered_ = msg->header.stamp;
-    }
+    auto ref = boost::make_shared<geometry_msgs::PoseStamped>();  // fresh: zero-copy
+    const AdmittanceWrenchStep out =
+        step_->onWrench(*msg, chain_lockstep_ ? 0.0 : ros::Time::now().toSec(), ref.get());
+    log(out.outcome.log);
+    if (out.reference) publish(ref);
+    if (out.reference) answered_ = msg->header.stamp;
   }
 
   // One estimator step (status stamped k, published after its wrench if there was one): the
@@ -196,13 +197,14 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
 
   void publish(const ros::Time& stamp, const admittance::AdmittancePose& reference) {
     auto ref = boost::make_shared<geometry_msgs::PoseStamped>();
-    ref->header.stamp = stamp;
-    ref->header.frame_id = world_frame_;
-    ref->pose.position = tf2::toMsg(reference.position);
-    ref->pose.orientation = tf2::toMsg(model::quaternionFromRollPitchYaw(0.0, 0.0, reference.yaw));
+    step_->fillReference(stamp, reference, ref.get());
+    publish(ref);
+  }
+
+  void publish(const boost::shared_ptr<geometry_msgs::PoseStamped>& ref) {
     reference_pub_.publish(geometry_msgs::PoseStamped::ConstPtr(ref));
     // The status is for an operator or a test; unheard it is not built (~commands still send it).
-    if (status_pub_.getNumSubscribers() > 0) publishStatus(stamp);
+    if (status_pub_.getNumSubscribers() > 0) publishStatus(ref->header.stamp);
     if (coupling_pub_.getNumSubscribers() == 0) return;
     auto coupling = boost::make_shared<AdmittanceCoupling>();
     coupling->header = ref->header;
@@ -276,18 +278,16 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
   }
 
   std::mutex mutex_;
+  std::shared_ptr<support::SharedCallbackQueue> chain_queue_;  // outlives subscribers and timer
   std::unique_ptr<admittance::AdmittanceRunner> runner_;
+  std::unique_ptr<AdmittanceStep> step_;  // the chain's per-message work (conversion + core)
   bool chain_lockstep_ = false;
-  bool wait_for_desired_ = false;
-  std::vector<support::TrajectorySample>
-      samples_;        // conversion buffer, reused  // chain: no reference before the first desired
-                       // pose/trajectory
-  ros::Time pending_;  // stamp of the newest estimator step
+  bool wait_for_desired_ = false;  // chain: no reference before the first desired pose/trajectory
+  std::vector<support::TrajectorySample> samples_;  // conversion buffer, reused
+  ros::Time pending_;                               // stamp of the newest estimator step
   ros::Time answered_;  // stamp of the newest reference published for a step
-  std::string world_frame_;
-  std::string mav_;
+  std::string world_frame_, mav_;
   std::array<double, static_cast<int>(admittance::AdmittanceLogKind::kCount)> last_logged_{};
-
   ros::Publisher reference_pub_, status_pub_, coupling_pub_;
   std::vector<ros::Subscriber> subs_;
   std::vector<ros::ServiceServer> services_;

@@ -18,6 +18,7 @@
 #include <string>
 
 #include "force_estimator_status_message.h"
+#include "force_estimator_step.h"
 #include "passive_force_control/ForceEstimatorStatus.h"
 #include "passive_force_control/RotorSpeeds.h"
 #include "passive_force_control/WrenchCovarianceStamped.h"
@@ -27,21 +28,13 @@
 #include "passive_force_control/model/parameter_error.h"
 #include "passive_force_control/nodelet_support/nodelet_support.h"
 #include "passive_force_control/nodelet_support/odometry_conversion.h"
+#include "passive_force_control/nodelet_support/shared_callback_queue.h"
 
 namespace passive_force_control {
 
 namespace {
 constexpr double kThrottle = 2.0;              // s between repeats of one kind of log line
 constexpr std::size_t kDebugKeepAlive = 2000;  // wrench messages held for the zero-copy proof
-using estimation::OdometryRefusal;
-using nodelet_support::OdometryProblem;
-
-OdometryRefusal refusalOf(OdometryProblem p) {
-  if (p == OdometryProblem::kQuaternionNotUnit) return OdometryRefusal::kQuaternionNotUnit;
-  if (p == OdometryProblem::kWrongFrame) return OdometryRefusal::kWrongFrame;
-  if (p == OdometryProblem::kNoStamp) return OdometryRefusal::kNoStamp;
-  return OdometryRefusal::kNonFinite;
-}
 }  // namespace
 
 class ForceEstimatorNodelet : public nodelet::Nodelet {
@@ -86,6 +79,9 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     }
     monitor_ = std::make_unique<estimation::EstimatorMonitor>(settings_.expected_odometry_rate,
                                                               ros::WallTime::now().toSec());
+    step_ =
+        std::make_unique<ForceEstimatorStep>(estimator_.get(), monitor_.get(), calibration_.get(),
+                                             settings_.publish_invalid_wrench, world_frame_);
     wrench_pub_ = nh.advertise<geometry_msgs::WrenchStamped>("external_wrench", 10);
     covariance_pub_ = nh.advertise<WrenchCovarianceStamped>("external_wrench_covariance", 10);
     odometry_pub_ = nh.advertise<nav_msgs::Odometry>("estimated_odometry", 10);
@@ -95,9 +91,12 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     }
     // Queues of 1 s at 100 Hz: a stalled manager catches up on stamps instead of dropping input.
     const auto hints = ros::TransportHints().tcpNoDelay();
+    // The inputs on the chain's shared queue if the launch names one (else the manager's).
+    ros::NodeHandle chain = nodelet_support::chainNodeHandle(nh, &chain_queue_);
     rotor_sub_ =
-        nh.subscribe("rotor_speeds", 100, &ForceEstimatorNodelet::onRotorSpeeds, this, hints);
-    odometry_sub_ = nh.subscribe("odometry", 100, &ForceEstimatorNodelet::onOdometry, this, hints);
+        chain.subscribe("rotor_speeds", 100, &ForceEstimatorNodelet::onRotorSpeeds, this, hints);
+    odometry_sub_ =
+        chain.subscribe("odometry", 100, &ForceEstimatorNodelet::onOdometry, this, hints);
     NODELET_DEBUG("ForceEstimator %s: %s (vehicle %s), force model %s", mav_.c_str(),
                   describe.c_str(), vehicle_config.c_str(),
                   estimator_->parameters().force_model == estimation::ForceModel::kRandomWalk
@@ -111,38 +110,24 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
 
   void onRotorSpeeds(const RotorSpeeds::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    monitor_->countRotorSpeedsMessage();
-    const auto& n = msg->angular_velocities;
-    const auto verdict = estimator_->addRotorSpeeds(msg->header.stamp.toSec(), n.data(), n.size());
+    const auto verdict = step_->onRotorSpeeds(*msg);
     if (verdict != estimation::InputVerdict::kAccepted) {
       NODELET_WARN_THROTTLE(kThrottle, "ForceEstimator %s: rotor_speeds rejected (%s, %zu values)",
-                            mav_.c_str(), estimation::toString(verdict), n.size());
+                            mav_.c_str(), estimation::toString(verdict),
+                            msg->angular_velocities.size());
     }
   }
 
   void onOdometry(const nav_msgs::Odometry::ConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    monitor_->countOdometryMessage();
     const double t = msg->header.stamp.toSec();
-    nodelet_support::OdometryState s;
-    const estimation::EstimateValidity before = estimator_->validity();
-    const OdometryProblem problem = nodelet_support::odometryFromMsg(
-        *msg, world_frame_, nodelet_support::kOdometryQuaternionTolerance, &s);
-    const char* why = nodelet_support::toString(problem);
-    if (problem != OdometryProblem::kNone) {
-      monitor_->refuseOdometry(refusalOf(problem));
-    } else {
-      const estimation::EstimatorCounters counted = estimator_->counters();
-      // The raw quaternion: the core applies its own (tighter) tolerance and counts repairs.
-      const auto verdict = estimator_->addOdometry(
-          {s.stamp, s.position, s.velocity_world, s.raw_orientation, s.angular_velocity_body});
-      logRepairs(estimation::repairsBetween(counted, estimator_->counters()), t);
-      why =
-          verdict == estimation::InputVerdict::kAccepted ? nullptr : estimation::toString(verdict);
-    }
-    if (why) {
+    // A fresh message per publish: a zero-copy subscriber may still hold the previous one.
+    auto wrench = boost::make_shared<geometry_msgs::WrenchStamped>();
+    const EstimatorOdometryOutcome out = step_->onOdometry(*msg, wrench.get());
+    logRepairs(out.repairs, t);
+    if (out.rejected) {
       NODELET_WARN_THROTTLE(kThrottle, "ForceEstimator %s: odometry rejected (%s, stamp %.6f)",
-                            mav_.c_str(), why, t);
+                            mav_.c_str(), out.rejected, t);
       return publishStepStatus(msg->header.stamp);
     }
     if (!estimator_->initialized()) {
@@ -150,15 +135,22 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
                             mav_.c_str());
       return publishStepStatus(msg->header.stamp);
     }
-    if (estimator_->time() != t) return publishStepStatus(msg->header.stamp);  // not fused
-    const estimation::EstimateValidity now = estimator_->validity();
-    if (now != before && now == estimation::EstimateValidity::kValid) {
+    if (!out.fused) return publishStepStatus(msg->header.stamp);
+    if (out.now != out.before && out.now == estimation::EstimateValidity::kValid) {
       NODELET_INFO("ForceEstimator %s: estimate valid", mav_.c_str());
-    } else if (now != before) {
+    } else if (out.now != out.before) {
       NODELET_WARN_THROTTLE(kThrottle, "ForceEstimator %s: estimate %s", mav_.c_str(),
-                            estimation::toString(now));
+                            estimation::toString(out.now));
     }
-    publish(msg->header.stamp);
+    if (out.calibrated) {
+      const Eigen::Vector4d& o = calibration_->offset();
+      NODELET_INFO(
+          "ForceEstimator %s: hover offset calibrated: F [%.3f %.3f %.3f] N, tau_z %.4f "
+          "N m, subtracted from now on",
+          mav_.c_str(), o[0], o[1], o[2], o[3]);
+    }
+    if (out.wrench) publishWrench(wrench);
+    publishDebug(msg->header.stamp);
   }
 
   // An odometry message that was not fused still ends its step with a status (stamp = its
@@ -191,24 +183,11 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     }
   }
 
-  void publish(const ros::Time& stamp) {
-    const model::RigidBodyState& s = estimator_->bodyState();
-    const model::ExternalWrench& w = estimator_->wrench();
-    const bool valid = estimator_->valid();
-    const Eigen::Vector4d raw(w.force.x(), w.force.y(), w.force.z(), w.yaw_torque);
-    if (calibration_->step(stamp.toSec(), raw, valid, s.velocity, s.angular_velocity)) {
-      const Eigen::Vector4d& o = calibration_->offset();
-      NODELET_INFO(
-          "ForceEstimator %s: hover offset calibrated: F [%.3f %.3f %.3f] N, tau_z %.4f "
-          "N m, subtracted from now on",
-          mav_.c_str(), o[0], o[1], o[2], o[3]);
-    }
-    if (valid || settings_.publish_invalid_wrench)
-      publishWrench(calibration_->corrected(raw), stamp);
+  void publishDebug(const ros::Time& stamp) {
     // The debug and visualisation outputs are built only for a listener (an inter-process
     // subscriber is counted too): on the vehicle nobody listens and they cost nothing.
     if (covariance_pub_.getNumSubscribers() > 0) publishCovariance(stamp);
-    if (odometry_pub_.getNumSubscribers() > 0) publishOdometry(s, stamp);
+    if (odometry_pub_.getNumSubscribers() > 0) publishOdometry(estimator_->bodyState(), stamp);
     if (status_pub_.getNumSubscribers() > 0) {
       status_pub_.publish(ForceEstimatorStatus::ConstPtr(makeStatus(stamp)));
     }
@@ -236,13 +215,7 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
     odometry_pub_.publish(nav_msgs::Odometry::ConstPtr(odometry));
   }
 
-  void publishWrench(const Eigen::Vector4d& w, const ros::Time& stamp) {
-    auto wrench = boost::make_shared<geometry_msgs::WrenchStamped>();
-    wrench->header.stamp = stamp;
-    wrench->header.frame_id = world_frame_;
-    tf2::toMsg(Eigen::Vector3d(w.head<3>()), wrench->wrench.force);
-    wrench->wrench.torque.z = w[3];  // about z_B; x, y stay 0 (paper IV)
-    const geometry_msgs::WrenchStamped::ConstPtr out = wrench;
+  void publishWrench(const geometry_msgs::WrenchStamped::ConstPtr& out) {
     wrench_pub_.publish(out);
     if (!publish_debug_addresses_) return;
     // Zero-copy proof (test only): the published object is kept alive, so no other object can
@@ -280,9 +253,11 @@ class ForceEstimatorNodelet : public nodelet::Nodelet {
   }
 
   std::mutex mutex_;
+  std::shared_ptr<nodelet_support::SharedCallbackQueue> chain_queue_;  // outlives the subscribers
   std::unique_ptr<estimation::UsqueForceEstimator> estimator_;
   std::unique_ptr<estimation::EstimatorMonitor> monitor_;
   std::unique_ptr<estimation::HoverOffsetCalibration> calibration_;
+  std::unique_ptr<ForceEstimatorStep> step_;  // the per-message work (conversion + core step)
   std::unique_ptr<nodelet_support::ComponentDiagnostics> diagnostics_;
   estimation::EstimatorOutputSettings settings_;
   std::string mav_, world_frame_, body_frame_;

@@ -23,6 +23,7 @@
 
 #include "linear_mpc_configuration.h"
 #include "linear_mpc_messages.h"
+#include "linear_mpc_step.h"
 #include "passive_force_control/AdmittanceCoupling.h"
 #include "passive_force_control/AttitudeThrust.h"
 #include "passive_force_control/model/parameter_error.h"
@@ -30,6 +31,7 @@
 #include "passive_force_control/mpc/reference_pairing.h"
 #include "passive_force_control/nodelet_support/nodelet_support.h"
 #include "passive_force_control/nodelet_support/odometry_conversion.h"
+#include "passive_force_control/nodelet_support/shared_callback_queue.h"
 #include "passive_force_control/nodelet_support/trajectory_conversion.h"
 
 namespace passive_force_control {
@@ -56,6 +58,8 @@ class LinearMpcNodelet : public nodelet::Nodelet {
       supervisor_ = std::make_unique<mpc::LinearMpcSupervisor>(config.params, config.safety);
       pairing_ = std::make_unique<mpc::ReferencePairing>(config.pairing);
       admittance_ = config.admittance;
+      step_ = std::make_unique<LinearMpcStep>(supervisor_.get(), pairing_.get(), world_frame_,
+                                              command_frame_);
     } catch (const ParameterError& e) {
       NODELET_ERROR("linear MPC %s: configuration refused (%s): %s", mav_.c_str(),
                     config.source.c_str(), e.what());
@@ -65,27 +69,29 @@ class LinearMpcNodelet : public nodelet::Nodelet {
     const mpc::LinearMpcParameters& params = supervisor_->parameters();
     command_pub_ = nh.advertise<AttitudeThrust>("command/attitude_thrust", 10);
     path_pub_ = nh.advertise<nav_msgs::Path>("predicted_trajectory", 2);
-    odometry_sub_ = nh.subscribe("odometry", 10, &LinearMpcNodelet::onOdometry, this,
-                                 ros::TransportHints().tcpNoDelay());
-    reference_sub_ = nh.subscribe("reference", 10, &LinearMpcNodelet::onReference, this);
+    // Inputs and timers on the chain's shared queue if the launch names one.
+    ros::NodeHandle chain = nodelet_support::chainNodeHandle(nh, &chain_queue_);
+    odometry_sub_ = chain.subscribe("odometry", 10, &LinearMpcNodelet::onOdometry, this,
+                                    ros::TransportHints().tcpNoDelay());
+    reference_sub_ = chain.subscribe("reference", 10, &LinearMpcNodelet::onReference, this);
     trajectory_sub_ =
-        nh.subscribe("reference_trajectory", 10, &LinearMpcNodelet::onTrajectory, this);
+        chain.subscribe("reference_trajectory", 10, &LinearMpcNodelet::onTrajectory, this);
     // The estimator's wrench and the admittance's state (in-process, zero-copy): the observer
     // source takes the admitted force as known while engaged (docs/control_design.md).
     if (params.disturbance_source != mpc::DisturbanceSource::kNone) {
-      wrench_sub_ = nh.subscribe("external_wrench", 10, &LinearMpcNodelet::onWrench, this);
+      wrench_sub_ = chain.subscribe("external_wrench", 10, &LinearMpcNodelet::onWrench, this);
     }
     if (params.disturbance_source == mpc::DisturbanceSource::kObserver &&
         params.admittance_known_force) {
-      admittance_sub_ = nh.subscribe("coupling", 10, &LinearMpcNodelet::onCoupling, this);
+      admittance_sub_ = chain.subscribe("coupling", 10, &LinearMpcNodelet::onCoupling, this);
     }
-    watchdog_ = nh.createTimer(ros::Duration(1.0 / supervisor_->safety().failsafe_rate),
-                               &LinearMpcNodelet::onWatchdog, this);
+    watchdog_ = chain.createTimer(ros::Duration(1.0 / supervisor_->safety().failsafe_rate),
+                                  &LinearMpcNodelet::onWatchdog, this);
     if (pairing_->parameters().waits()) {
       // Wall clock: in lockstep the simulated clock stands still while a step waits.
       const double period = std::min(0.05, pairing_->parameters().reference_timeout / 5.0);
       pairing_timer_ =
-          nh.createWallTimer(ros::WallDuration(period), &LinearMpcNodelet::onPairingTimer, this);
+          chain.createWallTimer(ros::WallDuration(period), &LinearMpcNodelet::onPairingTimer, this);
     }
     NODELET_DEBUG("linear MPC %s (%s): %d x %.2f s, %s (warm start %s), disturbance %s",
                   mav_.c_str(), config.source.c_str(), params.horizon_steps, params.prediction_dt,
@@ -96,32 +102,17 @@ class LinearMpcNodelet : public nodelet::Nodelet {
     }
   }
 
-  bool inWorld(const std::string& frame) const { return frame.empty() || frame == world_frame_; }
-
   void onReference(const geometry_msgs::PoseStampedConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
-    mpc::MpcReferencePoint r;
-    const geometry_msgs::Point& p = msg->pose.position;
-    std::string why;
-    if (!inWorld(msg->header.frame_id)) {
-      why = "in frame '" + msg->header.frame_id + "', expected '" + world_frame_ + "'";
-    } else if (!nodelet_support::positionYawFromMsg(msg->pose.position, msg->pose.orientation,
-                                                    kOdometryQuaternionTolerance, &r.position,
-                                                    &r.yaw)) {
-      why = "not finite or bad quaternion";
-    }
-    if (!why.empty()) {
-      supervisor_->countRejectedReference("reference " + why);
-    } else if (const auto check = supervisor_->setReference(r);
-               check != mpc::ReferenceCheck::kAccepted) {
-      why = mpc::toString(check);  // counted by the supervisor
-    }
-    if (!why.empty()) {
+    const MpcReferenceStep out = step_->onReference(*msg, ros::Time::now().toSec(),
+                                                    ros::WallTime::now().toSec(), nextCommand());
+    if (!out.refused.empty()) {
+      const geometry_msgs::Point& p = msg->pose.position;
       NODELET_WARN_THROTTLE(kThrottle, "%s: reference (%.2f, %.2f, %.2f) %s: refused, holding %s",
-                            mav_.c_str(), p.x, p.y, p.z, why.c_str(), "the last safe reference");
+                            mav_.c_str(), p.x, p.y, p.z, out.refused.c_str(),
+                            "the last safe reference");
     }
-    // Refused or not, the admittance has answered this step: its command may be computed.
-    if (const auto held = pairing_->onReference(msg->header.stamp.toSec())) compute(*held);
+    publishComputed(out.command);
   }
 
   void onTrajectory(const trajectory_msgs::MultiDOFJointTrajectoryConstPtr& msg) {
@@ -133,7 +124,8 @@ class LinearMpcNodelet : public nodelet::Nodelet {
                             "reference",
                             mav_.c_str(), why.c_str());
     };
-    if (!inWorld(msg->header.frame_id)) return refuse("frame '" + msg->header.frame_id + "'");
+    if (!step_->inWorld(msg->header.frame_id))
+      return refuse("frame '" + msg->header.frame_id + "'");
     const std::string why = nodelet_support::trajectoryFromMsg(
         *msg, ros::Time::now().toSec(), kOdometryQuaternionTolerance, &samples_);
     if (!why.empty()) return refuse(why);
@@ -182,39 +174,45 @@ class LinearMpcNodelet : public nodelet::Nodelet {
   void onOdometry(const nav_msgs::OdometryConstPtr& msg) {
     std::lock_guard<std::mutex> lock(mutex_);
     const ros::Time now = ros::Time::now();
-    nodelet_support::OdometryState s;
-    const nodelet_support::OdometryProblem problem =
-        nodelet_support::odometryFromMsg(*msg, world_frame_, kOdometryQuaternionTolerance, &s);
-    mpc::SupervisorStep step;
-    if (problem != nodelet_support::OdometryProblem::kNone) {
+    const MpcOdometryStep out =
+        step_->onOdometry(*msg, now.toSec(), ros::WallTime::now().toSec(), nextCommand());
+    if (out.problem != nodelet_support::OdometryProblem::kNone) {
       const std::string why =
-          problem == nodelet_support::OdometryProblem::kWrongFrame
+          out.problem == nodelet_support::OdometryProblem::kWrongFrame
               ? "frame '" + msg->header.frame_id + "' instead of '" + world_frame_ + "'"
-              : nodelet_support::toString(problem);
-      step = supervisor_->onUnusableOdometry(why, now.toSec());
+              : nodelet_support::toString(out.problem);
+      const mpc::SupervisorStep step = supervisor_->onUnusableOdometry(why, now.toSec());
       report(step);
       // Still one command per odometry message: the hardware link waits for it.
       publish(step.command, msg->header.stamp.isZero() ? now : msg->header.stamp);
       return;
     }
-    held_stamp_ = msg->header.stamp;  // the pairing holds (or releases) this newest sample
-    const auto released =
-        pairing_->onOdometry({s.position, s.velocity_world, s.orientation, s.angular_velocity_body},
-                             s.stamp, ros::WallTime::now().toSec());
-    if (released) compute(*released);
+    publishComputed(out.command);
   }
 
-  // The command for a released odometry sample (the newest one: its stamp is held_stamp_).
+  // The command for a released odometry sample (the newest one: stamped step_->heldStamp()).
   void compute(const mpc::PairedOdometry& odometry) {
-    if (odometry.release != mpc::PairingRelease::kPaired) {
+    publishComputed(step_->compute(odometry, ros::Time::now().toSec(), ros::WallTime::now().toSec(),
+                                   nextCommand()));
+  }
+
+  // The message the next command is filled into: a fresh one after each publish (a zero-copy
+  // subscriber may still hold the published one), reused while no command was computed.
+  AttitudeThrust* nextCommand() {
+    if (!next_command_) next_command_ = boost::make_shared<AttitudeThrust>();
+    return next_command_.get();
+  }
+
+  void publishComputed(const MpcCommandStep& c) {
+    if (!c.computed) return;
+    if (c.release != mpc::PairingRelease::kPaired) {
       NODELET_WARN_THROTTLE(kThrottle, "%s: odometry %.3f: %s; command from the last reference",
-                            mav_.c_str(), odometry.stamp, mpc::toString(odometry.release));
+                            mav_.c_str(), c.stamp, mpc::toString(c.release));
     }
-    const mpc::SupervisorStep step = supervisor_->onOdometry(
-        odometry.state, odometry.stamp, ros::Time::now().toSec(), ros::WallTime::now().toSec());
-    report(step);
-    publish(step.command, held_stamp_);
-    if (!step.failsafe && path_pub_.getNumSubscribers() > 0) publishPath(held_stamp_);
+    report(c.step);
+    command_pub_.publish(boost::shared_ptr<const AttitudeThrust>(std::move(next_command_)));
+    next_command_.reset();
+    if (!c.step.failsafe && path_pub_.getNumSubscribers() > 0) publishPath(step_->heldStamp());
   }
 
   void onPairingTimer(const ros::WallTimerEvent&) {
@@ -273,13 +271,15 @@ class LinearMpcNodelet : public nodelet::Nodelet {
   }
 
   std::mutex mutex_;
+  std::shared_ptr<nodelet_support::SharedCallbackQueue> chain_queue_;  // outlives subs and timers
   std::string world_frame_, mav_;
   std::string command_frame_;  // mav_ + "/base_link", built once (not per command)
   std::unique_ptr<mpc::LinearMpcSupervisor> supervisor_;
   mpc::AdmittanceCoupling admittance_;  // its axis model (~admittance_config_files)
   std::unique_ptr<mpc::ReferencePairing> pairing_;
-  ros::Time held_stamp_;                    // header stamp of the newest usable odometry
-  mpc::MpcReferenceTrajectory trajectory_;  // conversion buffer, reused
+  std::unique_ptr<LinearMpcStep> step_;  // the chain's per-message work (conversion + core)
+  boost::shared_ptr<AttitudeThrust> next_command_;          // see nextCommand()
+  mpc::MpcReferenceTrajectory trajectory_;                  // conversion buffer, reused
   std::vector<nodelet_support::TrajectorySample> samples_;  // conversion buffer, reused
   ros::Publisher command_pub_, path_pub_;
   ros::Subscriber odometry_sub_, reference_sub_, trajectory_sub_, wrench_sub_, admittance_sub_;

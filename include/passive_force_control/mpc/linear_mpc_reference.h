@@ -42,6 +42,8 @@ class MpcReferenceTrajectory {
   MpcReferenceTrajectory() = default;
   /// A single pose, held forever.
   explicit MpcReferenceTrajectory(const MpcReferencePoint& hold);
+  /// Becomes that single held pose, reusing the storage (no allocation once it has some).
+  void setHold(const MpcReferencePoint& hold);
 
   void clear();
   void reserve(std::size_t n);

@@ -65,7 +65,9 @@ enum class SupervisorLevel : std::uint8_t { kOk = 0, kWarn = 1, kError = 2 };
 /// clock of the stamps (ROS time, simulated in a simulation), `wall_now` on the wall clock.
 class LinearMpcSupervisor {
  public:
-  LinearMpcSupervisor(const LinearMpcParameters& params, const LinearMpcSafetyParameters& safety);
+  /// `solver` as for LinearMpc (nullptr: the one `params` names).
+  LinearMpcSupervisor(const LinearMpcParameters& params, const LinearMpcSafetyParameters& safety,
+                      std::unique_ptr<LinearMpcQpSolver> solver = nullptr);
 
   /// A pose to hold: checked against the flight volume, then given to the MPC.
   ReferenceCheck setReference(const MpcReferencePoint& hold);
