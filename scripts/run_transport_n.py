@@ -180,24 +180,43 @@ class Master:
         services = {s for s, _ in srvs}
         return nodes, topics, services
 
+    def processes(self):
+        return [p for p in (self.launch, self.core) if p is not None]
+
     def stop(self):
-        for proc in (self.launch, self.core):
-            if proc is not None and proc.poll() is None:
+        stop_all([self])
+
+
+def stop_all(masters, grace=20.0):
+    """Stops every master's roslaunch and roscore at once: SIGINT to each process group, one
+    shared grace period, then SIGKILL to what is left. While it runs, SIGINT and SIGTERM are
+    ignored: roslaunch (or rostest) escalates to SIGTERM 15 s after its SIGINT, and a teardown
+    cut short leaves orphaned masters behind."""
+    previous = {sig: signal.signal(sig, signal.SIG_IGN) for sig in (signal.SIGINT, signal.SIGTERM)}
+    try:
+        procs = [p for m in masters for p in m.processes()]
+        for proc in procs:
+            if proc.poll() is None:
                 try:
                     os.killpg(proc.pid, signal.SIGINT)
                 except ProcessLookupError:
                     pass
-        for proc in (self.launch, self.core):
-            if proc is None:
-                continue
+        deadline = time.monotonic() + grace
+        for proc in procs:
             try:
-                proc.wait(timeout=20.0)
+                proc.wait(timeout=max(0.0, deadline - time.monotonic()))
             except subprocess.TimeoutExpired:
+                pass
+        for proc in procs:
+            if proc.poll() is None:
                 try:
                     os.killpg(proc.pid, signal.SIGKILL)
                 except ProcessLookupError:
                     pass
                 proc.wait()
+    finally:
+        for sig, handler in previous.items():
+            signal.signal(sig, handler)
 
 
 def isolation_violations(world, vehicles):
@@ -306,8 +325,7 @@ def run(args):
             return 1
         return 0
     finally:
-        for m in reversed(masters):
-            m.stop()
+        stop_all(masters)
 
 
 def main(argv):

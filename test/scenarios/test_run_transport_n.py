@@ -56,6 +56,45 @@ class Isolation(unittest.TestCase):
                          ["world master knows topic /firefly2/odometry"])
 
 
+class _Stub:
+    """A master's processes: one that ends on SIGINT, one that ignores it (needs SIGKILL)."""
+
+    def __init__(self):
+        import subprocess
+        self.procs = [
+            subprocess.Popen(["sleep", "60"], start_new_session=True),
+            subprocess.Popen(["bash", "-c", "trap '' INT; sleep 60 & wait"],
+                             start_new_session=True)]
+
+    def processes(self):
+        return self.procs
+
+
+class Teardown(unittest.TestCase):
+    def test_every_master_is_stopped_even_when_a_sigterm_comes_during_the_teardown(self):
+        import signal
+        import threading
+        masters = [_Stub(), _Stub(), _Stub()]
+        got = []
+
+        def handler(*_):
+            got.append("term")
+
+        previous = signal.signal(signal.SIGTERM, handler)
+        try:
+            # rostest's roslaunch sends SIGTERM 15 s after its SIGINT: here during the grace.
+            threading.Timer(0.3, lambda: os.kill(os.getpid(), signal.SIGTERM)).start()
+            launcher.stop_all(masters, grace=1.0)
+            self.assertEqual(got, [], "the SIGTERM reached the handler during the teardown")
+            for m in masters:
+                for p in m.procs:
+                    self.assertIsNotNone(p.poll(), "a process outlived the teardown")
+            # The handler is back afterwards.
+            self.assertIs(signal.getsignal(signal.SIGTERM), handler)
+        finally:
+            signal.signal(signal.SIGTERM, previous)
+
+
 class Arguments(unittest.TestCase):
     def test_n_outside_the_range_and_a_bad_payload_are_refused(self):
         for n in ("2", "7", "0"):
