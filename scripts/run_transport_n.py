@@ -187,11 +187,12 @@ class Master:
         stop_all([self])
 
 
-def stop_all(masters, grace=20.0):
+def stop_all(masters, grace=12.0):
     """Stops every master's roslaunch and roscore at once: SIGINT to each process group, one
     shared grace period, then SIGKILL to what is left. While it runs, SIGINT and SIGTERM are
-    ignored: roslaunch (or rostest) escalates to SIGTERM 15 s after its SIGINT, and a teardown
-    cut short leaves orphaned masters behind."""
+    ignored: roslaunch (or rostest) escalates to SIGTERM 15 s after its SIGINT and to SIGKILL 2 s
+    later, and a teardown cut short left vehicle stacks and masters running; the grace (12 s)
+    ends before that."""
     previous = {sig: signal.signal(sig, signal.SIG_IGN) for sig in (signal.SIGINT, signal.SIGTERM)}
     try:
         procs = [p for m in masters for p in m.processes()]
