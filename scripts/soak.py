@@ -261,7 +261,9 @@ def run_inside(a):
                       flush=True)
             time.sleep(a.period)
     finally:
-        runner.stop(proc)
+        # The recorders close bags of a simulated hour (GBs): roslaunch needs minutes, not the
+        # sweep's 10 s, or it is killed before it stopped its master and nodes.
+        runner.stop(proc, grace_s=300.0)
         log.close()
     report, problems = judge(samples, a.warmup, a.max_rss_mb_per_hour, a.max_fds_per_hour)
     queue_report = {}

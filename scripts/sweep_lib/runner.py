@@ -219,9 +219,11 @@ def run_one(run, grid, paths, slot, use_netns):
     return result
 
 
-def stop(proc):
-    """SIGINT to the run's process group (roslaunch shuts down cleanly), then SIGKILL."""
-    for sig, grace in ((signal.SIGINT, KILL_GRACE_S), (signal.SIGKILL, 5.0)):
+def stop(proc, grace_s=KILL_GRACE_S):
+    """SIGINT to the run's process group (roslaunch shuts down cleanly), then SIGKILL after
+    grace_s. roslaunch starts each node in a session of its own, so a roslaunch killed before
+    it stopped them leaves them (and its master) running: give it the time its nodes need."""
+    for sig, grace in ((signal.SIGINT, grace_s), (signal.SIGKILL, 5.0)):
         try:
             os.killpg(proc.pid, sig)
         except ProcessLookupError:
