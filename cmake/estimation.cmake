@@ -40,7 +40,7 @@ pfc_add_gtest(test_estimator_monitor
 
 # Own binary: it replaces the global operator new to count allocations.
 pfc_add_gtest(test_estimator_no_allocation
-  SOURCES test/estimation/test_estimator_no_allocation.cpp
+  SOURCES test/estimation/test_estimator_no_allocation.cpp test/support/allocation_counter.cpp
   LIBRARIES pfc_test_synthetic_flight)
 
 pfc_add_benchmark(bench_estimator SOURCES benchmarks/bench_estimator.cpp LIBRARIES pfc_estimation)

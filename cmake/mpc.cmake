@@ -48,7 +48,8 @@ pfc_add_gtest(test_reference_pairing
   SOURCES test/mpc/test_reference_pairing.cpp
   LIBRARIES pfc_linear_mpc)
 pfc_add_gtest(test_linear_mpc_allocation
-  SOURCES test/mpc/test_linear_mpc_allocation.cpp
+  SOURCES test/mpc/test_linear_mpc_allocation.cpp test/support/allocation_counter.cpp
+          test/support/allocation_counter_malloc.cpp
   LIBRARIES pfc_linear_mpc)
 
 pfc_add_benchmark(bench_mpc SOURCES benchmarks/bench_mpc.cpp LIBRARIES pfc_linear_mpc)

@@ -31,7 +31,7 @@ endif()
 # nothing once warm.
 if(TARGET pfc_force_estimator_step AND TARGET pfc_admittance_step AND TARGET pfc_linear_mpc_step)
   pfc_add_gtest(test_nodelet_steps_no_allocation
-    SOURCES test/perf/test_nodelet_steps_no_allocation.cpp
+    SOURCES test/perf/test_nodelet_steps_no_allocation.cpp test/support/allocation_counter.cpp
     LIBRARIES pfc_force_estimator_step pfc_admittance_step pfc_linear_mpc_step)
   if(TARGET test_nodelet_steps_no_allocation)
     target_include_directories(test_nodelet_steps_no_allocation PRIVATE

@@ -8,65 +8,16 @@
 #include <cstdlib>
 #include <new>
 
+#include "../support/allocation_counter.h"
 #include "mpc_test_plant.h"
 #include "passive_force_control/mpc/linear_mpc.h"
 
-extern "C" void* __libc_malloc(std::size_t size);
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-extern "C" void* malloc(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  return __libc_malloc(size);
-}
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = __libc_malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
+using passive_force_control::allocation_test::g_allocations;
+using passive_force_control::allocation_test::g_counting;
+using passive_force_control::allocation_test::UncountedSolver;
 
 namespace passive_force_control::mpc {
 namespace {
-
-// Passes the QP to a library solver with counting paused: qpOASES allocates small work arrays
-// in every hot start (measured below), which is the library's business, not the MPC's.
-class UncountedSolver final : public LinearMpcQpSolver {
- public:
-  explicit UncountedSolver(std::unique_ptr<LinearMpcQpSolver> inner) : inner_(std::move(inner)) {}
-  const char* name() const override { return inner_->name(); }
-  void setup(const Eigen::MatrixXd& h, const Eigen::VectorXd& l,
-             const Eigen::VectorXd& u) override {
-    inner_->setup(h, l, u);
-  }
-  QpSolveResult solve(const Eigen::VectorXd& g, Eigen::VectorXd& x) override {
-    const bool counting = g_counting.exchange(false);
-    const QpSolveResult r = inner_->solve(g, x);
-    g_counting = counting;
-    return r;
-  }
-  void resetWarmStart() override { inner_->resetWarmStart(); }
-
- private:
-  std::unique_ptr<LinearMpcQpSolver> inner_;
-};
 
 long allocationsOverALoop(MpcSolverType solver) {
   LinearMpcParameters p = LinearMpcParameters::defaultsFor(model::FireflyParameters());
@@ -128,10 +79,16 @@ TEST(LinearMpcAllocation, SolverHotStartAllocations) {
   RecordProperty("proxqp_allocations_per_solve", std::to_string(proxqp / 95.0));
 }
 
+// Where the two allocations below go: a pair the compiler can see unused may be elided now
+// that the counting operators live in another translation unit.
+void* volatile g_sink = nullptr;
+
 TEST(LinearMpcAllocation, CountingWorks) {
   g_counting = true;
   void* p = std::malloc(64);
+  g_sink = p;
   int* q = new int[16];
+  g_sink = q;
   g_counting = false;
   std::free(p);
   delete[] q;

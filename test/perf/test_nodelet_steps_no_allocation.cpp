@@ -17,6 +17,7 @@
 #include <utility>
 #include <vector>
 
+#include "../support/allocation_counter.h"
 #include "admittance_step.h"
 #include "force_estimator_step.h"
 #include "linear_mpc_step.h"
@@ -26,79 +27,12 @@
 #include "passive_force_control/mpc/linear_mpc_parameters.h"
 #include "passive_force_control/mpc/linear_mpc_qp_solver.h"
 
-namespace {
-std::atomic<bool> g_counting{false};
-std::atomic<long> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t size) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  if (void* p = std::malloc(size == 0 ? 1 : size)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size) {
-  return operator new(size);
-}
-void* operator new(std::size_t size, std::align_val_t align) {
-  if (g_counting.load(std::memory_order_relaxed)) g_allocations.fetch_add(1);
-  const std::size_t a = static_cast<std::size_t>(align);
-  if (void* p = std::aligned_alloc(a, (size + a - 1) / a * a)) return p;
-  throw std::bad_alloc();
-}
-void* operator new[](std::size_t size, std::align_val_t align) {
-  return operator new(size, align);
-}
-void operator delete(void* p) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete(void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
-void operator delete[](void* p, std::size_t, std::align_val_t) noexcept {
-  std::free(p);
-}
+using passive_force_control::allocation_test::g_allocations;
+using passive_force_control::allocation_test::g_counting;
+using passive_force_control::allocation_test::UncountedSolver;
 
 namespace passive_force_control {
 namespace {
-
-// Passes the QP to the library solver with counting paused: qpOASES allocates small work
-// arrays in every hot start (about 16 per solve, test_linear_mpc_allocation records it), which
-// is the library's, not the chain's.
-class UncountedSolver final : public mpc::LinearMpcQpSolver {
- public:
-  explicit UncountedSolver(std::unique_ptr<mpc::LinearMpcQpSolver> inner)
-      : inner_(std::move(inner)) {}
-  const char* name() const override { return inner_->name(); }
-  void setup(const Eigen::MatrixXd& h, const Eigen::VectorXd& l,
-             const Eigen::VectorXd& u) override {
-    inner_->setup(h, l, u);
-  }
-  mpc::QpSolveResult solve(const Eigen::VectorXd& g, Eigen::VectorXd& x) override {
-    const bool counting = g_counting.exchange(false);
-    const mpc::QpSolveResult r = inner_->solve(g, x);
-    g_counting = counting;
-    return r;
-  }
-  void resetWarmStart() override { inner_->resetWarmStart(); }
-
- private:
-  std::unique_ptr<mpc::LinearMpcQpSolver> inner_;
-};
 
 const std::string kConfig = std::string(PFC_SOURCE_DIR) + "/config/";
 constexpr double kDt = 0.01;  // 100 Hz odometry and rotor speeds
