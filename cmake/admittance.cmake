@@ -43,6 +43,14 @@ install(TARGETS pfc_admittance_nodelet
 # --- rostests: a real nodelet manager -----------------------------------------------------------
 pfc_add_rostest_gtest(test_admittance_nodelet test/admittance_nodelet.test
   SOURCES test/admittance/test_admittance_nodelet.cpp LIBRARIES pfc_admittance)
+# Like force_estimator.test it compares the nodelet with the core library fed the same messages;
+# beside a full test run at load 20+ it differed by 6.6e-5 (tolerance 1e-12) once, and passed
+# alone. The cause (probably the order in which its inputs arrive) is not pinned down: it runs
+# alone.
+if(TARGET test_admittance_nodelet)
+  set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_admittance_nodelet.test
+    PROPERTIES RUN_SERIAL TRUE)
+endif()
 pfc_add_rostest_gtest(test_admittance_bad_config test/admittance_bad_config.test
   SOURCES test/admittance/test_admittance_bad_config.cpp)
 if(CATKIN_ENABLE_TESTING)
