@@ -11,7 +11,10 @@ last value and the least-squares slope per simulated hour over the samples after
 sim time; the verdict) and OUT/soak.csv (every sample), and prints a table.
 
   scripts/soak.py --sim-seconds 3600 --out out/soak              # the leash, one simulated hour
-  scripts/soak.py --scenario hover --sim-seconds 600 --out /tmp/s -- estimator:=mocap
+  scripts/soak.py --sim-seconds 600 --out /tmp/s -- estimator:=mocap
+
+Only a scenario whose launch takes its flight's length as an argument can be soaked (the leash:
+observe_after_release); the others end when their plan ends and are refused.
 
 A process is flat when its RSS grows by at most --max-rss-mb-per-hour and its open files by at
 most --max-fds-per-hour per simulated hour. Exit code 0: the run reached its sim time and every
@@ -40,7 +43,8 @@ def parse_args(argv):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.RawDescriptionHelpFormatter,
                                 epilog=__doc__.split("\n\n", 1)[1])
-    p.add_argument("--scenario", default="leash", help="launch/sim_<scenario>.launch (leash)")
+    p.add_argument("--scenario", default="leash", choices=sorted(DURATION_ARG),
+                   help="launch/sim_<scenario>.launch whose length is an argument (leash)")
     p.add_argument("--sim-seconds", type=float, default=3600.0, help="sim time to run (3600)")
     p.add_argument("--period", type=float, default=5.0, help="wall s between samples (5)")
     p.add_argument("--warmup", type=float, default=60.0,

@@ -15,6 +15,7 @@
 #include <thread>
 #include <vector>
 
+#include "hover_world_setup.h"
 #include "passive_force_control/bridge/lcm_decode.h"
 #include "passive_force_control/bridge/lcm_vehicle_link.h"
 #include "passive_force_control/bridge/lcm_world_server.h"
@@ -137,10 +138,7 @@ static void BM_WorldLockstep(benchmark::State& state) {
       sim::WorldConfig::fromYamlFile(std::string(PFC_SOURCE_DIR) + "/config/scenes/transport.yaml");
   sim::MujocoWorld world(config);
   const std::string url = benchUrl(7);
-  bridge::WorldServerConfig wc;
-  wc.url = url;
-  wc.vehicles = world.vehicleNames();
-  wc.limits = bridge::CommandLimits::forVehicle(world.nominalParameters(), 0.6, 3.0);
+  const bridge::WorldServerConfig wc = bridge::test::worldServerConfig(url, world);
   bridge::LcmWorldServer server(wc);
   std::vector<std::unique_ptr<HoverResponder>> vehicles;
   for (const auto& name : wc.vehicles)

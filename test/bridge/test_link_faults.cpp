@@ -13,6 +13,7 @@
 #include <vector>
 
 #include "hover_test_controller.h"
+#include "hover_world_setup.h"
 #include "lcm_test_util.h"
 #include "passive_force_control/bridge/lcm_vehicle_link.h"
 #include "passive_force_control/bridge/lockstep_world.h"
@@ -104,17 +105,12 @@ sim::FaultConfig fault(sim::FaultKind kind, double start, double duration, doubl
 }
 
 Flight fly(std::uint64_t seed, const std::vector<sim::FaultConfig>& faults) {
-  sim::installMujocoHandlers();
-  sim::WorldConfig config =
-      sim::WorldConfig::fromYamlFile(std::string(PFC_SOURCE_DIR) + "/test/bridge/world_hover.yaml");
+  sim::WorldConfig config = bridge::test::hoverWorldConfig();
   config.seed = seed;
   config.faults = faults;
   sim::MujocoWorld world(config);
   const std::string url = bridge::test::privateLcmUrl();
-  bridge::WorldServerConfig wc;
-  wc.url = url;
-  wc.vehicles = world.vehicleNames();
-  wc.limits = bridge::CommandLimits::forVehicle(world.nominalParameters(), 0.6, 3.0);
+  const bridge::WorldServerConfig wc = bridge::test::worldServerConfig(url, world);
   bridge::LcmWorldServer server(wc);
   RecordingVehicle vehicle(url, world.vehicleNames()[0]);
   bridge::LockstepConfig run;

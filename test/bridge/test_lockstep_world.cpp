@@ -16,6 +16,7 @@
 #include <thread>
 #include <vector>
 
+#include "hover_world_setup.h"
 #include "lcm_test_util.h"
 #include "passive_force_control/bridge/lcm_vehicle_link.h"
 #include "passive_force_control/bridge/lockstep_world.h"
@@ -30,19 +31,8 @@ using Clock = bridge::Pacer::Clock;
 
 namespace {
 
-sim::WorldConfig hoverConfig() {
-  sim::installMujocoHandlers();
-  return sim::WorldConfig::fromYamlFile(std::string(PFC_SOURCE_DIR) +
-                                        "/test/bridge/world_hover.yaml");
-}
-
-bridge::WorldServerConfig serverConfig(const std::string& url, const sim::MujocoWorld& world) {
-  bridge::WorldServerConfig wc;
-  wc.url = url;
-  wc.vehicles = world.vehicleNames();
-  wc.limits = bridge::CommandLimits::forVehicle(world.nominalParameters(), 0.6, 3.0);
-  return wc;
-}
+using bridge::test::hoverWorldConfig;
+using bridge::test::worldServerConfig;
 
 /// A vehicle that answers each new state with hover thrust until step `silent_from`, in its own
 /// thread; it records the world status it hears.
@@ -141,8 +131,8 @@ const auto kForever = [] { return true; };
 
 TEST(LockstepWorld, LateVehicleGetsStepZeroResentThenRunsToEndTime) {
   const std::string url = bridge::test::privateLcmUrl();
-  sim::MujocoWorld world(hoverConfig());
-  bridge::LcmWorldServer server(serverConfig(url, world));
+  sim::MujocoWorld world(hoverWorldConfig());
+  bridge::LcmWorldServer server(worldServerConfig(url, world));
   bridge::LockstepConfig config;
   config.startup_resend = 0.05;
   config.end_time = 0.1;
@@ -180,8 +170,8 @@ TEST(LockstepWorld, LateVehicleGetsStepZeroResentThenRunsToEndTime) {
 
 TEST(LockstepWorld, SilentVehicleStopsTheWorldNamingItAndTheStep) {
   const std::string url = bridge::test::privateLcmUrl();
-  sim::MujocoWorld world(hoverConfig());
-  bridge::LcmWorldServer server(serverConfig(url, world));
+  sim::MujocoWorld world(hoverWorldConfig());
+  bridge::LcmWorldServer server(worldServerConfig(url, world));
   Vehicle vehicle(url, "firefly1", 5);  // answers steps 0-4, then nothing
   bridge::LockstepConfig config;
   config.startup_resend = 0.05;
@@ -205,8 +195,8 @@ TEST(LockstepWorld, SilentVehicleStopsTheWorldNamingItAndTheStep) {
 
 TEST(LockstepWorld, NoVehicleAtStartUpIsAStartupTimeout) {
   const std::string url = bridge::test::privateLcmUrl();
-  sim::MujocoWorld world(hoverConfig());
-  bridge::LcmWorldServer server(serverConfig(url, world));
+  sim::MujocoWorld world(hoverWorldConfig());
+  bridge::LcmWorldServer server(worldServerConfig(url, world));
   bridge::LockstepConfig config;
   config.startup_resend = 0.05;
   config.startup_timeout = 0.3;
@@ -224,8 +214,8 @@ TEST(LockstepWorld, NoVehicleAtStartUpIsAStartupTimeout) {
 
 TEST(LockstepWorld, KeepRunningFalseShutsDownQuietly) {
   const std::string url = bridge::test::privateLcmUrl();
-  sim::MujocoWorld world(hoverConfig());
-  bridge::LcmWorldServer server(serverConfig(url, world));
+  sim::MujocoWorld world(hoverWorldConfig());
+  bridge::LcmWorldServer server(worldServerConfig(url, world));
   Vehicle vehicle(url, "firefly1");
   bridge::LockstepWorld runner(&world, &server, bridge::LockstepConfig());
   const bridge::LockstepOutcome outcome = runner.run([&] { return world.step() < 7; });
@@ -236,8 +226,8 @@ TEST(LockstepWorld, KeepRunningFalseShutsDownQuietly) {
 
 TEST(LockstepWorld, RealTimePacingNeedsNoAnswerAndTheAutopilotFailsSafe) {
   const std::string url = bridge::test::privateLcmUrl();
-  sim::MujocoWorld world(hoverConfig());
-  bridge::WorldServerConfig wc = serverConfig(url, world);
+  sim::MujocoWorld world(hoverWorldConfig());
+  bridge::WorldServerConfig wc = worldServerConfig(url, world);
   wc.lockstep = false;
   bridge::LcmWorldServer server(wc);
   bridge::LockstepConfig config;
@@ -258,8 +248,8 @@ TEST(LockstepWorld, RealTimePacingNeedsNoAnswerAndTheAutopilotFailsSafe) {
 }
 
 TEST(LockstepWorld, RefusesAServerForOtherVehicles) {
-  sim::MujocoWorld world(hoverConfig());
-  bridge::WorldServerConfig wc = serverConfig(bridge::test::privateLcmUrl(), world);
+  sim::MujocoWorld world(hoverWorldConfig());
+  bridge::WorldServerConfig wc = worldServerConfig(bridge::test::privateLcmUrl(), world);
   wc.vehicles = {"other"};
   bridge::LcmWorldServer server(wc);
   EXPECT_THROW(bridge::LockstepWorld(&world, &server, bridge::LockstepConfig()), ParameterError);

@@ -16,6 +16,7 @@
 #include <vector>
 
 #include "hover_test_controller.h"
+#include "hover_world_setup.h"
 #include "lcm_test_util.h"
 #include "passive_force_control/bridge/lcm_vehicle_link.h"
 #include "passive_force_control/bridge/lockstep_world.h"
@@ -101,16 +102,11 @@ class TruthLog : public bridge::LockstepListener {
 
 /// Runs `steps` control steps in lockstep and returns every step's true vehicle state.
 std::vector<double> fly(std::uint64_t seed, int steps, uint64_t* lcm_hash) {
-  sim::installMujocoHandlers();
-  sim::WorldConfig config =
-      sim::WorldConfig::fromYamlFile(std::string(PFC_SOURCE_DIR) + "/test/bridge/world_hover.yaml");
+  sim::WorldConfig config = bridge::test::hoverWorldConfig();
   config.seed = seed;
   sim::MujocoWorld world(config);
   const std::string url = bridge::test::privateLcmUrl();
-  bridge::WorldServerConfig wc;
-  wc.url = url;
-  wc.vehicles = world.vehicleNames();
-  wc.limits = bridge::CommandLimits::forVehicle(world.nominalParameters(), 0.6, 3.0);
+  const bridge::WorldServerConfig wc = bridge::test::worldServerConfig(url, world);
   bridge::LcmWorldServer server(wc);
   FlyingVehicle vehicle(url, world.vehicleNames()[0]);
   bridge::LockstepConfig run;

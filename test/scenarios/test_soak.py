@@ -64,7 +64,9 @@ class SoakTest(unittest.TestCase):
 
     def test_bad_arguments_are_refused(self):
         for argv in (["--sim-seconds", "0"], ["--sim-seconds", "nan"], ["--period", "-1"],
-                     ["--warmup", "4000"], ["seed=3"]):
+                     ["--warmup", "4000"], ["seed=3"],
+                     # A scenario that ends with its plan cannot run for --sim-seconds.
+                     ["--scenario", "hover"], ["--scenario", "nonexistent"]):
             r = subprocess.run([sys.executable, os.path.join(ROOT, "scripts", "soak.py"),
                                 "--out", "/nonexistent/never"] + argv,
                                capture_output=True, text=True, timeout=30)
