@@ -105,9 +105,18 @@ def wire_springs(material, length, n, source):
 
 def write_scene(args, root):
     src = args.scene_config or os.path.join(root, "config/scenes/transport_n.yaml")
+    if not os.path.isfile(src):
+        raise ValueError("--scene-config %s: no such file" % src)
     with open(src) as f:
         scene = yaml.safe_load(f)
-    w = scene["world"]
+    w = scene.get("world") if isinstance(scene, dict) else None
+    if not isinstance(w, dict) or not isinstance(w.get("transport_n"), dict):
+        raise ValueError("--scene-config %s: needs a world.transport_n mapping (the generated "
+                         "scene's geometry, config/scenes/transport_n.yaml)" % src)
+    missing = [k for k in ("wire_length",) if k not in w["transport_n"]] + [
+        k for k in ("models_directory", "firefly_parameters") if k not in w]
+    if missing:
+        raise ValueError("--scene-config %s: lacks %s" % (src, ", ".join(missing)))
     w["transport_n"]["vehicle_count"] = args.n
     if args.payload is not None:
         w["transport_n"]["payload_mass"] = args.payload
@@ -337,6 +346,16 @@ def main(argv):
         return 2
     if args.payload is not None and not args.payload > 0.0:
         print("run_transport_n: --payload must be > 0 kg", file=sys.stderr)
+        return 2
+    scenario = args.scenario_config
+    if scenario and not os.path.isfile(scenario):
+        print("run_transport_n: --scenario-config %s: no such file" % scenario, file=sys.stderr)
+        return 2
+    try:  # the scene is written before any master starts: a bad one ends here
+        os.makedirs(args.out_dir, exist_ok=True)
+        write_scene(args, package_root())
+    except (ValueError, yaml.YAMLError) as e:
+        print("run_transport_n: %s" % e, file=sys.stderr)
         return 2
     stop = {"signal": None}
 

@@ -180,6 +180,16 @@ def launch_command(a, out_dir, master_port, lcm_url):
     return runner.roslaunch_command(a.build, master_port, "sim_%s.launch" % a.scenario, args)
 
 
+def recorder_queue(values):
+    """(queued, high water) from a recorder's diagnostic key/values (docs/recorder.md), or None
+    when it has none or they are not non-negative integers (diagnostics are untrusted input)."""
+    try:
+        q = (int(values["queued"]), int(values["queue_high_water"]))
+    except (KeyError, TypeError, ValueError):
+        return None
+    return q if min(q) >= 0 else None
+
+
 class Clock:
     """The sim time (/clock) and the recorders' queue depths (/diagnostics), via rospy."""
 
@@ -190,6 +200,7 @@ class Clock:
         self.rospy = rospy
         self.now = 0.0
         self.queues = {}  # recorder -> (queued, high water)
+        self.malformed = 0  # recorder diagnostics whose queue values are not counts
         rospy.init_node("soak_probe", anonymous=True, disable_signals=True)
         rospy.Subscriber("/clock", ClockMsg, self._on_clock, queue_size=1)
         rospy.Subscriber("/diagnostics", DiagnosticArray, self._on_diag, queue_size=20)
@@ -199,13 +210,11 @@ class Clock:
 
     def _on_diag(self, msg):
         for st in msg.status:
-            values = {kv.key: kv.value for kv in st.values}
-            if "queued" in values and "queue_high_water" in values:
-                try:
-                    self.queues[st.name] = (int(values["queued"]),
-                                            int(values["queue_high_water"]))
-                except ValueError:
-                    pass
+            q = recorder_queue({kv.key: kv.value for kv in st.values})
+            if q is not None:
+                self.queues[st.name] = q
+            elif "queued" in {kv.key for kv in st.values}:
+                self.malformed += 1
 
 
 def wait_for_master(port, timeout=300.0):
@@ -282,6 +291,7 @@ def run_inside(a):
     result = {"scenario": a.scenario, "seed": a.seed, "sim_seconds": a.sim_seconds,
               "sim_reached_s": sim_reached, "wall_s": time.monotonic() - wall0,
               "warmup_s": a.warmup, "processes": report, "recorder_queues": queue_report,
+              "malformed_recorder_diagnostics": clock.malformed,
               "problems": problems, "flat": not problems,
               "bounds": {"rss_mb_per_hour": a.max_rss_mb_per_hour,
                          "fds_per_hour": a.max_fds_per_hour}}

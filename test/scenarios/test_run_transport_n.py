@@ -1,5 +1,7 @@
 """scripts/run_transport_n.py without ROS: the isolation rule, argument refusals, the scene it
 writes for N and the payload."""
+import contextlib
+import io
 import os
 import tempfile
 import unittest
@@ -101,6 +103,32 @@ class Arguments(unittest.TestCase):
             self.assertEqual(launcher.main(["--n", n]), 2, n)
         self.assertEqual(launcher.main(["--payload", "-1"]), 2)
         self.assertEqual(launcher.main(["--payload", "0"]), 2)
+
+    def test_a_missing_or_foreign_scene_or_scenario_is_refused_before_any_master(self):
+        with tempfile.TemporaryDirectory() as out:
+            missing = os.path.join(out, "nope.yaml")
+            foreign = os.path.join(out, "hover.yaml")
+            with open(foreign, "w") as f:
+                f.write("world:\n  vehicles: []\n")
+            lacking = os.path.join(out, "lacking.yaml")
+            with open(lacking, "w") as f:
+                f.write("world:\n  transport_n: {vehicle_count: 4}\n")
+            for path, words in ((missing, "no such file"), (foreign, "world.transport_n"),
+                                (lacking, "wire_length")):
+                a = launcher.parse_args(["--scene-config", path, "--out-dir", out])
+                with self.assertRaisesRegex(ValueError, words):
+                    launcher.write_scene(a, ROOT)
+                err = io.StringIO()
+                with contextlib.redirect_stderr(err):
+                    code = launcher.main(["--scene-config", path, "--out-dir", out])
+                self.assertEqual(code, 2, path)
+                self.assertIn(words, err.getvalue())
+                self.assertFalse(os.path.isdir(os.path.join(out, "ros")), "a master started")
+            err = io.StringIO()
+            with contextlib.redirect_stderr(err):
+                code = launcher.main(["--scenario-config", missing, "--out-dir", out])
+            self.assertEqual(code, 2)
+            self.assertIn("--scenario-config", err.getvalue())
 
     def test_roslaunch_arguments_are_ignored(self):
         a = launcher.parse_args(["--n", "5", "__name:=x", "__log:=/tmp/y.log", "--mismatch", ""])

@@ -62,6 +62,14 @@ class SoakTest(unittest.TestCase):
         self.assertEqual(soak.children(13, table), [])
         self.assertIn(os.getpid(), soak.children(os.getppid(), soak.process_table()))
 
+    def test_recorder_queue_values_are_untrusted(self):
+        self.assertEqual(soak.recorder_queue({"queued": "12", "queue_high_water": "40"}), (12, 40))
+        for bad in ({"queued": "1.5", "queue_high_water": "4"}, {"queued": "x",
+                    "queue_high_water": "4"}, {"queued": "-1", "queue_high_water": "4"},
+                    {"queued": "3"}, {"queue_high_water": "4"}, {}, {"queued": None,
+                    "queue_high_water": "4"}, {"queued": "nan", "queue_high_water": "4"}):
+            self.assertIsNone(soak.recorder_queue(bad), bad)
+
     def test_bad_arguments_are_refused(self):
         for argv in (["--sim-seconds", "0"], ["--sim-seconds", "nan"], ["--period", "-1"],
                      ["--warmup", "4000"], ["seed=3"],
