@@ -13,8 +13,12 @@ sim time; the verdict) and OUT/soak.csv (every sample), and prints a table.
   scripts/soak.py --sim-seconds 3600 --out out/soak              # the leash, one simulated hour
   scripts/soak.py --sim-seconds 600 --out /tmp/s -- estimator:=mocap
 
-Only a scenario whose launch takes its flight's length as an argument can be soaked (the leash:
-observe_after_release); the others end when their plan ends and are refused.
+The leash's length is a launch argument (observe_after_release). For the transport the soak
+writes the plan (OUT/soak_transport.yaml): config/scenarios/transport.yaml's lift, then the
+master carries the tube 1.5 m out and back, again and again, until past --sim-seconds. The
+other scenarios end when their plan ends and are refused.
+
+  scripts/soak.py --scenario transport --sim-seconds 3600 --out out/soak_transport
 
 A process is flat when its RSS grows by at most --max-rss-mb-per-hour and its open files by at
 most --max-fds-per-hour per simulated hour. Exit code 0: the run reached its sim time and every
@@ -37,14 +41,22 @@ from sweep_lib import runner  # noqa: E402  (the sweep's isolation: netns, maste
 
 # How long a scenario's launch keeps its vehicle flying, per scenario (launch arg).
 DURATION_ARG = {"leash": "observe_after_release"}
+# Scenarios whose plan is written for the soak: the transport's master carries the tube out and
+# back (TRANSPORT_LEG, TRANSPORT_SPEED, TRANSPORT_HOLD) until past --sim-seconds.
+PLANNED = ("transport",)
+SOAKABLE = tuple(sorted(set(DURATION_ARG) | set(PLANNED)))
+TRANSPORT_LEG = (-1.5, 0.0, 0.0)  # m, the default plan's first leg (config/scenarios/transport.yaml)
+TRANSPORT_SPEED = 0.25            # m/s
+TRANSPORT_HOLD = 4.0              # s after each leg
 
 
 def parse_args(argv):
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0],
                                 formatter_class=argparse.RawDescriptionHelpFormatter,
                                 epilog=__doc__.split("\n\n", 1)[1])
-    p.add_argument("--scenario", default="leash", choices=sorted(DURATION_ARG),
-                   help="launch/sim_<scenario>.launch whose length is an argument (leash)")
+    p.add_argument("--scenario", default="leash", choices=SOAKABLE,
+                   help="leash (its length is a launch argument) or transport (repeated "
+                        "out-and-back carries, a plan written for the soak) (leash)")
     p.add_argument("--sim-seconds", type=float, default=3600.0, help="sim time to run (3600)")
     p.add_argument("--period", type=float, default=5.0, help="wall s between samples (5)")
     p.add_argument("--warmup", type=float, default=60.0,
@@ -172,11 +184,40 @@ def judge(samples, warmup, max_rss_mb_per_hour, max_fds_per_hour):
 
 
 # --- the run (inside the network namespace) ---------------------------------------------------------
+def repeated_transport(base, sim_seconds, margin=60.0):
+    """The transport scenario `base` (its mapping) with its path replaced by out-and-back legs
+    (TRANSPORT_LEG and back to the start, TRANSPORT_SPEED, TRANSPORT_HOLD) until the plan is
+    longer than sim_seconds + margin: the launch is still carrying when the soak stops it."""
+    c = dict(base)
+    lift = (float(c["settle_time"]) + float(c["lift_altitude"]) / float(c["lift_speed"])
+            + float(c["hold_after_lift"]))
+    leg = math.sqrt(sum(v * v for v in TRANSPORT_LEG)) / TRANSPORT_SPEED + TRANSPORT_HOLD
+    n = max(2, int(math.ceil((sim_seconds + margin - lift) / leg)))
+    c["path"] = [{"offset": list(TRANSPORT_LEG) if i % 2 == 0 else [0.0, 0.0, 0.0],
+                  "speed": TRANSPORT_SPEED, "hold": TRANSPORT_HOLD} for i in range(n)]
+    return c
+
+
+def write_transport_plan(a, out_dir):
+    import yaml
+    src = os.path.join(os.path.dirname(HERE), "config", "scenarios", "transport.yaml")
+    with open(src) as f:
+        base = yaml.safe_load(f)["transport"]
+    path = os.path.join(out_dir, "soak_transport.yaml")
+    with open(path, "w") as f:
+        f.write("# Written by scripts/soak.py from config/scenarios/transport.yaml\n")
+        yaml.safe_dump({"transport": repeated_transport(base, a.sim_seconds)}, f,
+                       default_flow_style=None, sort_keys=False)
+    return path
+
+
 def launch_command(a, out_dir, master_port, lcm_url):
     args = ["out_dir:=%s" % out_dir, "seed:=%d" % a.seed, "lcm_url:=%s" % lcm_url,
             "rviz:=false"] + list(a.launch_args)
     if a.scenario in DURATION_ARG:
         args.append("%s:=%s" % (DURATION_ARG[a.scenario], a.sim_seconds))
+    if a.scenario == "transport":
+        args.append("scenario_config:=%s" % write_transport_plan(a, out_dir))
     return runner.roslaunch_command(a.build, master_port, "sim_%s.launch" % a.scenario, args)
 
 

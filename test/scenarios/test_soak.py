@@ -70,6 +70,25 @@ class SoakTest(unittest.TestCase):
                     "queue_high_water": "4"}, {"queued": "nan", "queue_high_water": "4"}):
             self.assertIsNone(soak.recorder_queue(bad), bad)
 
+    def test_the_repeated_transport_outlasts_the_soak_and_comes_back(self):
+        import yaml
+        from pfc_scenario import transport_plan
+        with open(os.path.join(ROOT, "config", "scenarios", "transport.yaml")) as f:
+            base = yaml.safe_load(f)["transport"]
+        c = soak.repeated_transport(base, 3600.0)
+        self.assertEqual(c["master"], base["master"])
+        self.assertEqual(c["lift_altitude"], base["lift_altitude"])
+        offsets = [tuple(leg["offset"]) for leg in c["path"]]
+        self.assertEqual(offsets[0], soak.TRANSPORT_LEG)
+        self.assertEqual(set(offsets), {soak.TRANSPORT_LEG, (0.0, 0.0, 0.0)})
+        self.assertTrue(all(a != b for a, b in zip(offsets, offsets[1:])))  # out, back, out...
+        starts = {"firefly1": (-0.6, 0.0, 1.06), "firefly2": (0.6, 0.0, 1.06)}
+        schedule = transport_plan.Schedule(c, starts, 0.0)
+        self.assertGreater(schedule.end, 3600.0)
+        self.assertLess(schedule.end, 3600.0 + 60.0 + 2 * 10.0)
+        # The master ends each pair of legs where it started them.
+        self.assertAlmostEqual(schedule.profiles["firefly1"].end_time, schedule.end)
+
     def test_bad_arguments_are_refused(self):
         for argv in (["--sim-seconds", "0"], ["--sim-seconds", "nan"], ["--period", "-1"],
                      ["--warmup", "4000"], ["seed=3"],
