@@ -29,6 +29,7 @@ import csv
 import json
 import math
 import os
+import re
 import signal
 import subprocess
 import sys
@@ -107,8 +108,15 @@ def process_table():
 
 
 def process_name(argv):
-    """A readable name of a process from its argv: the ROS node name (__name:=X) or the
-    program, so that a restarted process keeps its row."""
+    """A readable name of a process from its argv, so that a restarted process keeps its row:
+    the node's namespace and name from roslaunch's log file (__log:=.../ns-name-INDEX.log, so
+    two vehicles' nodes of one name are two rows), else its name (__name:=X), else the
+    program."""
+    for a in argv:
+        if a.startswith("__log:="):
+            m = re.match(r"(.+)-\d+\.log$", os.path.basename(a[len("__log:="):]))
+            if m:
+                return m.group(1)
     for a in argv:
         if a.startswith("__name:="):
             return a[len("__name:="):]
@@ -203,6 +211,7 @@ def write_transport_plan(a, out_dir):
     src = os.path.join(os.path.dirname(HERE), "config", "scenarios", "transport.yaml")
     with open(src) as f:
         base = yaml.safe_load(f)["transport"]
+    os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(out_dir, "soak_transport.yaml")
     with open(path, "w") as f:
         f.write("# Written by scripts/soak.py from config/scenarios/transport.yaml\n")

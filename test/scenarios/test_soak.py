@@ -55,6 +55,12 @@ class SoakTest(unittest.TestCase):
                          "firefly1_manager")
         self.assertEqual(soak.process_name(["/usr/bin/python3", "/usr/bin/rosmaster", "--core"]),
                          "rosmaster")
+        # Two vehicles' loaders of one node name are two rows (roslaunch's log file name).
+        names = {soak.process_name(["/opt/ros/lib/nodelet/nodelet", "load", "X", "m",
+                                    "__name:=linear_mpc",
+                                    "__log:=/h/log/u/firefly%d-linear_mpc-%d.log" % (i, 9 + i)])
+                 for i in (1, 2)}
+        self.assertEqual(names, {"firefly1-linear_mpc", "firefly2-linear_mpc"})
 
     def test_children_of_a_process_tree(self):
         table = {1: 0, 10: 1, 11: 10, 12: 10, 13: 11, 20: 1}
