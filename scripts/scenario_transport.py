@@ -22,6 +22,7 @@ from pfc_scenario import payload
 from pfc_scenario import plots
 from pfc_scenario import stack
 from pfc_scenario import trajectory as ptraj
+from pfc_scenario import transport_plan
 from pfc_scenario.transport_plan import Schedule, admittance_stiffness_z, load_config
 
 TAG = "transport"
@@ -47,7 +48,9 @@ def fly(cfg, names):
         rospy.loginfo("transport: master %s, slaves %s, %.0f s of sim time", cfg["master"],
                       cfg["slaves"], schedule.end - schedule.t0)
         for name, prof in schedule.profiles.items():
-            pubs[name].publish(ptraj.profile_trajectory(prof, schedule.t0, schedule.end + 1.0))
+            pubs[name].publish(ptraj.profile_trajectory(
+                prof, schedule.t0, schedule.end + 1.0,
+                dt=float(cfg.get("trajectory_dt", transport_plan.TRAJECTORY_DT))))
         if not stack.run_until(schedule.end + 1.0, world, TAG):
             return None
         return schedule

@@ -49,6 +49,10 @@ SOAKABLE = tuple(sorted(set(DURATION_ARG) | set(PLANNED)))
 TRANSPORT_LEG = (-1.5, 0.0, 0.0)  # m, the default plan's first leg (config/scenarios/transport.yaml)
 TRANSPORT_SPEED = 0.25            # m/s
 TRANSPORT_HOLD = 4.0              # s after each leg
+# An hour at the scenario's 0.05 s is 72 000 points per vehicle: rospy takes longer than the
+# lockstep timeout to send it. The admittance interpolates linearly: at 0.25 s a cosine move
+# (acceleration a) is off by at most a h^2 / 8, 1.6 mm on the legs and 3.3 mm in the lift.
+TRANSPORT_TRAJECTORY_DT = 0.25
 
 
 def parse_args(argv):
@@ -201,6 +205,7 @@ def repeated_transport(base, sim_seconds, margin=60.0):
             + float(c["hold_after_lift"]))
     leg = math.sqrt(sum(v * v for v in TRANSPORT_LEG)) / TRANSPORT_SPEED + TRANSPORT_HOLD
     n = max(2, int(math.ceil((sim_seconds + margin - lift) / leg)))
+    c["trajectory_dt"] = TRANSPORT_TRAJECTORY_DT
     c["path"] = [{"offset": list(TRANSPORT_LEG) if i % 2 == 0 else [0.0, 0.0, 0.0],
                   "speed": TRANSPORT_SPEED, "hold": TRANSPORT_HOLD} for i in range(n)]
     return c

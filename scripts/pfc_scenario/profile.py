@@ -1,4 +1,5 @@
 """Piecewise-linear waypoint profiles with per-segment speeds, evaluated on sim time."""
+import bisect
 import math
 
 import numpy as np
@@ -41,6 +42,7 @@ class WaypointProfile:
                 t += hold
             p = to
         self.end_time = t
+        self._ends = [piece[1] for piece in self._pieces]
         self.start = np.array(start)
         self.end = p
 
@@ -48,9 +50,10 @@ class WaypointProfile:
         """Reference [x, y, z, yaw] at time t (clamped to the ends)."""
         if not self._pieces or t <= self._pieces[0][0]:
             return self.start.copy()
-        for t0, t1, p0, p1, _ in self._pieces:
-            if t <= t1:
-                s = (t - t0) / (t1 - t0)
-                s = 0.5 - 0.5 * math.cos(math.pi * s)
-                return p0 + s * (p1 - p0)
-        return self.end.copy()
+        i = bisect.bisect_left(self._ends, t)  # the first piece with t <= t1 (an hour's plan
+        if i == len(self._pieces):             # has hundreds: no linear search per sample)
+            return self.end.copy()
+        t0, t1, p0, p1, _ = self._pieces[i]
+        s = (t - t0) / (t1 - t0)
+        s = 0.5 - 0.5 * math.cos(math.pi * s)
+        return p0 + s * (p1 - p0)

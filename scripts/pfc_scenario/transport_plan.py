@@ -10,6 +10,9 @@ from .profile import WaypointProfile
 
 REQUIRED_KEYS = ("settle_time", "lift_altitude", "lift_speed", "hold_after_lift", "path")
 POSITIVE_KEYS = ("settle_time", "lift_altitude", "lift_speed", "hold_after_lift")
+# s between the points of the trajectory each vehicle is sent (optional key trajectory_dt): a
+# plan of an hour (the soak) is sent coarser, or one message takes seconds to serialise.
+TRAJECTORY_DT = 0.05
 
 
 def load_config(path, section="transport", required=("master", "slaves") + REQUIRED_KEYS):
@@ -28,6 +31,9 @@ def load_config(path, section="transport", required=("master", "slaves") + REQUI
             raise ValueError("%s: %s.%s must be > 0, got %r" % (path, section, key, c[key]))
     if not c["path"]:
         raise ValueError("%s: %s.path must not be empty" % (path, section))
+    dt = c.get("trajectory_dt", TRAJECTORY_DT)
+    if isinstance(dt, bool) or not isinstance(dt, (int, float)) or not 0.0 < dt <= 1.0:
+        raise ValueError("%s: %s.trajectory_dt must be in (0, 1] s, got %r" % (path, section, dt))
     return c
 
 
