@@ -37,6 +37,9 @@ force_estimator:
   valid_torque_std: 0.05          # N m
   stale_force_std: 10.0           # N: covariance floor while rotor speeds are stale
   stale_torque_std: 1.0           # N m
+  impact:                         # docs/estimation.md, "Impacts"
+    gate: 100.0                   # squared Mahalanobis distance (2 dof) of the horizontal velocity innovation; 0: off
+    force_std: 50.0               # N: the force step an impact may bring in one interval
 
 # Hover offset calibration (paper V-C's offset removal, HoverOffsetCalibration): model mismatch
 # (mass, thrust constant, attitude bias) is a constant wrench in hover. The admittance FSM removes

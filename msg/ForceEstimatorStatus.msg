@@ -19,6 +19,7 @@ uint64 clock_resets         # stamps jumped back > clock_reset_threshold: restar
 uint64 gap_resets
 uint64 stale_rotor_steps
 uint64 cholesky_failures
+uint64 impacts              # horizontal velocity innovations above the impact gate (docs/estimation.md)
 
 # Hover offset calibration (offset_calibration in force_estimator.yaml; on only for a vehicle
 # flying without the admittance FSM, which otherwise removes the offset itself).

@@ -74,6 +74,7 @@ def main():
             return 0
     bags = pbag.close_flight_logs(pbag.flight_logs(out_dir, [mav]))
     metrics = analyse(bags, mav, hover, analysis_start, end_time, out_dir)
+    metrics["estimator_impacts"] = pbag.estimator_impacts(bags, [mav])
     outputs.write_and_log_metrics(TAG, out_dir, metrics)
     return 0
 

@@ -171,6 +171,7 @@ class Driver:
             return
         plan, rtf = ran
         bags = pbag.close_flight_logs(pbag.flight_logs(self.out_dir, [self.mav]))
+        self.impacts = pbag.estimator_impacts(bags, [self.mav])
         self.write(self.analyse(bags, plan), rtf)
 
     def analyse(self, bags, plan):
@@ -297,6 +298,7 @@ class Driver:
         metrics = outputs.drop_non_finite(metrics, TAG)
         self.plot(cols)
         # Written last: its presence means the run is complete.
+        metrics["estimator_impacts"] = self.impacts
         outputs.write_and_log_metrics(TAG, self.out_dir, metrics)
 
     def plot(self, c):

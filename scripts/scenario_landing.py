@@ -69,6 +69,7 @@ def main():
         return
     metrics = analyse(flight, flight.t_go, end_time, contact_threshold, f_bar)
     metrics["real_time_factor"] = flight.real_time_factor
+    metrics["estimator_impacts"] = pbag.estimator_impacts(flight.bags, [flight.mav])
     outputs.write_and_log_metrics(TAG, flight.out_dir, metrics)
 
 

@@ -85,6 +85,7 @@ def main():
     bags = pbag.close_flight_logs(pbag.flight_logs(out_dir, [mav]))
     metrics = analyse(bags, mav, hand, observe, out_dir, end_time)
     metrics["real_time_factor"] = ran[1]
+    metrics["estimator_impacts"] = pbag.estimator_impacts(bags, [mav])
     outputs.write_and_log_metrics(TAG, out_dir, metrics)
 
 

@@ -261,6 +261,7 @@ def main():
                        {"fault": fault_outcome.fault_name(faults), "faults": faults})
     # Not recovered (recovery_time_s), no predicted altitude loss (a broken wire): left out.
     metrics = outputs.drop_non_finite(metrics, TAG)
+    metrics["estimator_impacts"] = bagtools.estimator_impacts(bags, names)
     outputs.write_and_log_metrics(TAG, out_dir, metrics)
     return 0
 

@@ -84,6 +84,7 @@ def main():
     metrics = analyse(flight, flight.t_go, end_time, contact_threshold, contact_gap,
                       settle_window)
     metrics["real_time_factor"] = flight.real_time_factor
+    metrics["estimator_impacts"] = pbag.estimator_impacts(flight.bags, [flight.mav])
     outputs.write_and_log_metrics(TAG, flight.out_dir, metrics)
 
 

@@ -186,6 +186,16 @@ def read_topics(bag_path, extractors, until=None):
     return out
 
 
+def estimator_impacts(bag_path, vehicles):
+    """How often the vehicles' force estimators took an impact step (docs/estimation.md,
+    "Impacts"): the sum over `vehicles` of the last recorded ForceEstimatorStatus.impacts. 0 in
+    a flight without a collision; a run where it is not 0 says the estimate jumped."""
+    topics = {"/%s/force_estimator_status" % mav: (lambda m: [float(m.impacts)])
+              for mav in vehicles}
+    data = read_topics(bag_path, topics)
+    return float(sum(v[-1, 0] for _, v in data.values() if len(v)))
+
+
 def resample(t_src, v_src, t_dst):
     """Linear interpolation of each column of v_src at t_dst (NaN outside the source range)."""
     v_src = np.atleast_2d(np.asarray(v_src, dtype=float))

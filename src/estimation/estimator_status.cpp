@@ -16,7 +16,7 @@ const char* toString(EstimateValidity validity) {
   return "unknown";
 }
 
-std::array<NamedCounter, 17> namedCounters(const EstimatorCounters& c) {
+std::array<NamedCounter, 18> namedCounters(const EstimatorCounters& c) {
   return {{{"odometry accepted", c.odometry_accepted},
            {"odometry rejected: NaN/Inf", c.odometry_non_finite},
            {"odometry rejected: quaternion not unit", c.odometry_quaternion_rejected},
@@ -33,7 +33,8 @@ std::array<NamedCounter, 17> namedCounters(const EstimatorCounters& c) {
            {"gap resets", c.gap_resets},
            {"stale rotor speed steps", c.stale_rotor_steps},
            {"cholesky failures", c.cholesky_failures},
-           {"innovation failures", c.innovation_failures}}};
+           {"innovation failures", c.innovation_failures},
+           {"impacts", c.impacts}}};
 }
 
 }  // namespace passive_force_control::estimation

@@ -1,5 +1,7 @@
 #include "passive_force_control/estimation/force_estimator_parameters.h"
 
+#include <cmath>
+
 #include "passive_force_control/estimation/usque_force_estimator.h"
 
 namespace passive_force_control::estimation {
@@ -90,6 +92,12 @@ void ForceEstimatorParameters::validate() const {
           "must be > valid_force_std (an inflated estimate must read as invalid)");
   require(stale_torque_std > valid_torque_std, p + "stale_torque_std",
           "must be > valid_torque_std");
+  // Below ~10 the gate opens on ordinary noise (chi-square, 2 dof: P(> 10) = 0.7 %).
+  require(impact_gate == 0.0 || (impact_gate >= 10.0 && std::isfinite(impact_gate)),
+          p + "impact.gate",
+          "must be 0 (off) or a finite value >= 10, got " + std::to_string(impact_gate));
+  require(impact_force_std > 0.0 && std::isfinite(impact_force_std), p + "impact.force_std",
+          "must be finite and > 0, got " + std::to_string(impact_force_std));
 }
 
 ForceEstimatorParameters ForceEstimatorParameters::fromYaml(const ParameterReader& root) {
@@ -129,6 +137,11 @@ ForceEstimatorParameters ForceEstimatorParameters::fromYaml(const ParameterReade
   p.valid_torque_std = r.number("valid_torque_std", p.valid_torque_std);
   p.stale_force_std = r.number("stale_force_std", p.stale_force_std);
   p.stale_torque_std = r.number("stale_torque_std", p.stale_torque_std);
+  if (r.has("impact")) {
+    const ParameterReader i = r.child("impact");
+    p.impact_gate = i.number("gate", p.impact_gate);
+    p.impact_force_std = i.number("force_std", p.impact_force_std);
+  }
   p.validate();
   return p;
 }

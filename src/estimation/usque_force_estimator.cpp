@@ -119,6 +119,7 @@ void UsqueForceEstimator::reset() {
   body_ = model::RigidBodyState{};
   wrench_ = model::ExternalWrench{};
   predicted_attitude_error_.setZero();
+  following_impact_ = false;
   covariance_ = initial_covariance_;
   rotor_head_ = -1;
   rotor_count_ = 0;
@@ -129,8 +130,11 @@ EstimateValidity UsqueForceEstimator::validity() const {
   if (rotor_speeds_stale_) return EstimateValidity::kStaleRotorSpeeds;
   const double force_var = covariance_.diagonal().segment<3>(kForce).maxCoeff();
   const double torque_var = covariance_(kTorque, kTorque);
-  if (force_var > params_.valid_force_std * params_.valid_force_std ||
-      torque_var > params_.valid_torque_std * params_.valid_torque_std) {
+  // After an impact the force covariance is above the bound because the impact step was added
+  // on purpose: that estimate is the impact, and the collision check needs it now.
+  const bool force_converging =
+      force_var > params_.valid_force_std * params_.valid_force_std && !following_impact_;
+  if (force_converging || torque_var > params_.valid_torque_std * params_.valid_torque_std) {
     return EstimateValidity::kConverging;
   }
   return EstimateValidity::kValid;
@@ -241,7 +245,7 @@ InputVerdict UsqueForceEstimator::addOdometry(OdometryMeasurement m) {
     return verdict;
   }
   predict(dt, rotorSpeedsFor(time_, dt));
-  update(m);
+  update(m, dt);
   if (rotor_speeds_stale_) {
     // After the update, so that the published covariance shows it.
     ++counters_.stale_rotor_steps;
@@ -259,6 +263,7 @@ void UsqueForceEstimator::initialize(const OdometryMeasurement& m) {
   wrench_ = model::ExternalWrench{};
   predicted_attitude_error_.setZero();
   covariance_ = initial_covariance_;
+  following_impact_ = false;
   time_ = m.time;
   initialized_ = true;
 }
@@ -281,6 +286,7 @@ void UsqueForceEstimator::predict(double dt, const model::RotorVector& rotor_spe
       !choleskyLower<kErrorDim>(sigma_scale_ * covariance_, &sqrt_covariance_)) {
     ++counters_.cholesky_failures;
     covariance_ = initial_covariance_;
+    following_impact_ = false;
     choleskyLower<kErrorDim>(sigma_scale_ * covariance_, &sqrt_covariance_);
   }
   const double decay = params_.force_model == ForceModel::kExponentialDecay
@@ -352,7 +358,22 @@ void UsqueForceEstimator::predict(double dt, const model::RotorVector& rotor_spe
   wrench_.yaw_torque = mean[kTorque];
 }
 
-void UsqueForceEstimator::update(const OdometryMeasurement& m) {
+void UsqueForceEstimator::addImpactStep(double dt) {
+  // F -> v -> p is linear (eq. 11: v' = a + F / m): a step dF at the interval's start moves
+  // v by dF dt / m and p by dF dt^2 / (2 m). P += G Q G' with G = [dt^2/2m; dt/m; 0; 0; 1; 0].
+  const double q = params_.impact_force_std * params_.impact_force_std;
+  const double g_v = dt / dynamics_.parameters().totalMass();
+  const double g_p = 0.5 * dt * g_v;
+  for (int axis = 0; axis < 2; ++axis) {
+    const int rows[3] = {kPosition + axis, kVelocity + axis, kForce + axis};
+    const double g[3] = {g_p, g_v, 1.0};
+    for (int i = 0; i < 3; ++i) {
+      for (int j = 0; j < 3; ++j) covariance_(rows[i], rows[j]) += q * g[i] * g[j];
+    }
+  }
+}
+
+void UsqueForceEstimator::update(const OdometryMeasurement& m, double dt) {
   const double a = params_.mrp_a;
   // Innovation z - H s_bar^- (eq. 16, 20). Attitude: measured error relative to the reference
   // attitude of the error state (eq. 23), as an MRP (eq. 21).
@@ -368,10 +389,27 @@ void UsqueForceEstimator::update(const OdometryMeasurement& m) {
   Eigen::Matrix<double, kMeasurementDim, kMeasurementDim> s =
       covariance_.topLeftCorner<kMeasurementDim, kMeasurementDim>();
   s.diagonal() += measurement_variance_;
+  if (params_.impact_gate > 0.0) {
+    // Squared Mahalanobis distance of the horizontal velocity innovation (2 x 2 inverse).
+    const Eigen::Matrix2d s_h = s.block<2, 2>(kVelocity, kVelocity);
+    const Eigen::Vector2d nu = innovation.segment<2>(kVelocity);
+    const double det = s_h(0, 0) * s_h(1, 1) - s_h(0, 1) * s_h(1, 0);
+    const double d2 =
+        (s_h(1, 1) * nu[0] * nu[0] - 2.0 * s_h(0, 1) * nu[0] * nu[1] + s_h(0, 0) * nu[1] * nu[1]) /
+        det;
+    if (det > 0.0 && d2 > params_.impact_gate) {
+      ++counters_.impacts;
+      following_impact_ = true;
+      addImpactStep(dt);
+      s = covariance_.topLeftCorner<kMeasurementDim, kMeasurementDim>();
+      s.diagonal() += measurement_variance_;
+    }
+  }
   Eigen::Matrix<double, kMeasurementDim, kMeasurementDim> s_sqrt;
   if (!choleskyLower<kMeasurementDim>(s, &s_sqrt)) {
     ++counters_.innovation_failures;
     covariance_ = initial_covariance_;
+    following_impact_ = false;
     predicted_attitude_error_.setZero();
     return;
   }
@@ -388,6 +426,10 @@ void UsqueForceEstimator::update(const OdometryMeasurement& m) {
   Covariance p = i_kh_p;
   p.noalias() -= a_left_minus_kr.lazyProduct(gain.transpose());
   symmetrize<kErrorDim>(p, &covariance_);
+  if (following_impact_ && covariance_.diagonal().segment<3>(kForce).maxCoeff() <=
+                               params_.valid_force_std * params_.valid_force_std) {
+    following_impact_ = false;  // converged again: the ordinary bound applies
+  }
 
   // Eq. 20.
   const ErrorVector correction = gain.lazyProduct(innovation);

@@ -21,6 +21,7 @@ void fillForceEstimatorStatus(const estimation::UsqueForceEstimator& estimator,
   st->gap_resets = c.gap_resets;
   st->stale_rotor_steps = c.stale_rotor_steps;
   st->cholesky_failures = c.cholesky_failures;
+  st->impacts = c.impacts;
   // The message's CALIBRATION_* values follow HoverOffsetCalibration::Phase.
   st->offset_calibration = static_cast<std::uint8_t>(calibration.phase());
   for (int i = 0; i < 4; ++i) st->offset[i] = calibration.offset()[i];

@@ -135,6 +135,47 @@ TEST_P(StepResponse, StepsOnEachAxisWithinTenPercentIn300msAndLowSteadyStateRms)
   int valid = 0;
   for (const auto& s : samples) valid += s.validity == estimation::EstimateValidity::kValid;
   EXPECT_GT(valid, static_cast<int>(0.95 * samples.size()));
+  // 3 N steps and the specified sensor noise are no impact: the gate never opens.
+  EXPECT_EQ(estimator.counters().impacts, 0u);
+}
+
+// An impact (docs/estimation.md, "Impacts"): a 20 N horizontal push for 0.3 s while hovering,
+// like the first 30 ms of the 1.2 m/s wall contact. With the impact gate the estimate crosses
+// half of it within 3 samples; without it the random walk takes many more.
+double timeToHalfImpact(bool gate, unsigned seed, std::uint64_t* impacts) {
+  const model::FireflyParameters v = vehicle();
+  ForceEstimatorParameters p = tuning(ForceModel::kRandomWalk);
+  if (!gate) p.impact_gate = 0.0;
+  UsqueForceEstimator estimator(v, p);
+  model::ExternalWrench push;
+  push.force = Eigen::Vector3d(20.0, 0.0, 0.0);
+  test::SyntheticFlight flight(v, Trajectory::kHover, test::stepProfile({{3.0, 3.3, push}}), seed);
+  const std::vector<test::EstimateSample> samples = test::runFlight(estimator, flight, 5.0);
+  *impacts = estimator.counters().impacts;
+  for (const auto& s : samples) {
+    // Valid too: the nodelet publishes only a valid estimate, and the FSM needs this one.
+    if (s.time >= 3.0 && s.estimate[0] > 10.0 &&
+        s.validity == estimation::EstimateValidity::kValid) {
+      return s.time - 3.0;
+    }
+  }
+  return 1e9;
+}
+
+TEST(Impact, AHorizontalPushIsFollowedWithinThreeSamplesWithTheGateAndNotWithout) {
+  for (unsigned seed : {11u, 12u}) {
+    std::uint64_t with = 0, without = 0;
+    const double fast = timeToHalfImpact(true, seed, &with);
+    const double slow = timeToHalfImpact(false, seed, &without);
+    std::printf(
+        "[impact seed %u] half of 20 N after %.3f s with the gate (%llu impacts), %.3f s "
+        "without\n",
+        seed, fast, static_cast<unsigned long long>(with), slow);
+    EXPECT_LE(fast, 0.03 + 1e-9);
+    EXPECT_GE(with, 1u);
+    EXPECT_GE(slow, 0.05);
+    EXPECT_EQ(without, 0u);
+  }
 }
 
 INSTANTIATE_TEST_SUITE_P(

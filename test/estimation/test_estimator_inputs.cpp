@@ -56,6 +56,9 @@ TEST(ForceEstimatorParameters, ShippedConfigIsValidAndMatchesTheCodeDefaults) {
   EXPECT_DOUBLE_EQ(file.measurement_std.attitude, code.measurement_std.attitude);
   EXPECT_DOUBLE_EQ(file.max_gap, 0.1);
   EXPECT_DOUBLE_EQ(file.rotor_speed_timeout, 0.05);
+  EXPECT_DOUBLE_EQ(file.impact_gate, code.impact_gate);
+  EXPECT_DOUBLE_EQ(file.impact_force_std, code.impact_force_std);
+  EXPECT_DOUBLE_EQ(fromText("force_estimator: {impact: {gate: 0}}").impact_gate, 0.0);  // off
 }
 
 TEST(ForceEstimatorParameters, ImpossibleValuesAreRefusedWithTheKeyNamed) {
@@ -88,6 +91,13 @@ TEST(ForceEstimatorParameters, ImpossibleValuesAreRefusedWithTheKeyNamed) {
   expectRefused("force_estimator: {process_noise_density: {force: .nan}}",
                 "force_estimator.process_noise_density.force");
   expectRefused("force_estimator: {mrp_a: abc}", "force_estimator.mrp_a");
+  expectRefused("force_estimator: {impact: {gate: 5.0}}", "force_estimator.impact.gate");
+  expectRefused("force_estimator: {impact: {gate: -1.0}}", "force_estimator.impact.gate");
+  expectRefused("force_estimator: {impact: {gate: .inf}}", "force_estimator.impact.gate");
+  expectRefused("force_estimator: {impact: {gate: .nan}}", "force_estimator.impact.gate");
+  expectRefused("force_estimator: {impact: {force_std: 0.0}}", "force_estimator.impact.force_std");
+  expectRefused("force_estimator: {impact: {force_std: .nan}}", "force_estimator.impact.force_std");
+  expectRefused("force_estimator: {impact: {force_std: many}}", "force_estimator.impact.force_std");
 }
 
 TEST(ForceEstimatorParameters, MrpAInsideTheRangeIsAccepted) {

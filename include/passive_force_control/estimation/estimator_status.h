@@ -34,6 +34,7 @@ struct EstimatorCounters {
   std::uint64_t stale_rotor_steps = 0;    // predictions made with stale rotor speeds
   std::uint64_t cholesky_failures = 0;    // covariance reset to P_0
   std::uint64_t innovation_failures = 0;  // S = H P H' + R not positive definite: update skipped
+  std::uint64_t impacts = 0;  // horizontal velocity innovation above impact_gate: force step added
 };
 
 /// A counter with its name in reports (the diagnostics key).
@@ -42,6 +43,6 @@ struct NamedCounter {
   std::uint64_t value;
 };
 /// Every counter of `c` with its report name, in report order.
-std::array<NamedCounter, 17> namedCounters(const EstimatorCounters& c);
+std::array<NamedCounter, 18> namedCounters(const EstimatorCounters& c);
 
 }  // namespace passive_force_control::estimation

@@ -51,6 +51,14 @@ struct ForceEstimatorParameters {
   double stale_force_std = 10.0;            // N: covariance floor while rotor speeds are stale
   double stale_torque_std = 1.0;            // N m
 
+  /// Impacts (docs/estimation.md, "Impacts"): when the horizontal velocity innovation's
+  /// squared Mahalanobis distance (2 dof) exceeds impact_gate, the force may have stepped in
+  /// this interval: a horizontal force step of std impact_force_std is added to the prior
+  /// before the update, so the estimate follows the impact in one sample instead of the random
+  /// walk's bandwidth. 0 disables it.
+  double impact_gate = 100.0;
+  double impact_force_std = 50.0;  // N
+
   ForceEstimatorParameters();
 
   /// Throws ParameterError naming the first impossible value.

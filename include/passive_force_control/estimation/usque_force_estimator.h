@@ -73,7 +73,10 @@ class UsqueForceEstimator {
 
   void initialize(const OdometryMeasurement& m);
   void predict(double dt, const model::RotorVector& rotor_speeds);
-  void update(const OdometryMeasurement& m);
+  void update(const OdometryMeasurement& m, double dt);
+  /// Adds a horizontal force step of std impact_force_std at the start of the last interval
+  /// (dt) to P, through the translational kinematics it drives.
+  void addImpactStep(double dt);
   void inflateWrenchCovariance();
   /// Zero-order hold: the newest sample stamped before the middle of [t0, t0 + dt].
   const model::RotorVector& rotorSpeedsFor(double t0, double dt) const;
@@ -94,6 +97,7 @@ class UsqueForceEstimator {
 
   bool initialized_ = false;
   bool rotor_speeds_stale_ = true;
+  bool following_impact_ = false;  // an impact step was added and P has not converged since
   double time_ = 0.0;
   model::RigidBodyState body_;
   model::ExternalWrench wrench_;
