@@ -27,7 +27,7 @@ help:
 	@echo "make screenshots  rviz under Xvfb: docs/img/rviz_{transport,wall_collision,leash}.png"
 	@echo "make lint    catkin_lint and clang-format check"
 	@echo "make sweep GRID=config/sweeps/smoke.yaml [SWEEP_ARGS=--resume]   parameter sweep into $(OUT_DIR)/sweep/<grid>"
-	@echo "make soak [SOAK_SECONDS=3600]  one long unpaced leash hover (admittance engaged): RSS/fds per process, $(OUT_DIR)/soak/soak.json"
+	@echo "make soak [SOAK_SECONDS=3600] [SOAK_SCENARIO=leash|transport]  one long unpaced leash hover (admittance engaged) or repeated transports: RSS/fds per process, $(OUT_DIR)/soak_<scenario>/soak.json"
 	@echo "make faults  the fault matrix (each fault on hover and transport): $(OUT_DIR)/sweep/faults/fault_matrix.md"
 	@echo "make sanitize  ASan+UBSan build in build-sanitize/: every gtest and one scenario"
 	@echo "make tsan    ThreadSanitizer build of the LCM link (bridge component) in build-tsan/"
@@ -78,7 +78,7 @@ sweep: build
 # the table is OUT_DIR/sweep/faults/fault_matrix.md.
 soak: build
 	@PFC_BUILD_DIR=$(ABS_BUILD) /usr/bin/python3 scripts/soak.py --sim-seconds $(or $(SOAK_SECONDS),3600) \
-	  --out $(OUT_DIR)/soak
+	  --scenario $(or $(SOAK_SCENARIO),leash) --out $(OUT_DIR)/soak_$(or $(SOAK_SCENARIO),leash)
 
 faults: build
 	@PFC_BUILD_DIR=$(ABS_BUILD) /usr/bin/python3 scripts/sweep run config/sweeps/faults.yaml \
