@@ -232,6 +232,15 @@ bool LockstepWorld::loop(const std::function<bool()>& keep_running, LockstepOutc
       return true;
     }
     pacer.advance();
+    if (wait != StepWait::kRealTimePacing) {
+      paceRestartWindow();
+      if (!restartHandshake(keep_running, outcome)) {
+        return false;
+      }
+      if (!keep_running()) {
+        return true;  // shut down while waiting for a restarted stack
+      }
+    }
     if (wait == StepWait::kRealTimePacing) {
       // Take commands until the tick; a late vehicle's autopilot fails safe.
       while (Clock::now() < pacer.deadline()) {
@@ -255,6 +264,90 @@ bool LockstepWorld::loop(const std::function<bool()>& keep_running, LockstepOutc
     listener_->onIteration();
   }
   return true;
+}
+
+/// After a stack_restart window (lockstep only): the open step's state is re-sent to each
+/// restarting vehicle until it answers, at most startup_timeout, as step 0 is at start-up.
+/// The step is fixed by the schedule, so when the new stack came up changes nothing but the
+/// wall time. The other vehicles' answers to the step are taken meanwhile (they answered it
+/// once; the bridge passes no re-send on). Returns false if the run must end (`outcome` set).
+bool LockstepWorld::restartHandshake(const std::function<bool()>& keep_running,
+                                     LockstepOutcome* outcome) {
+  std::vector<int> restarting;
+  for (int i = 0; i < world_->vehicleCount(); ++i) {
+    if (world_->linkFaults(i).restart_handshake) restarting.push_back(i);
+  }
+  if (restarting.empty()) {
+    return true;
+  }
+  for (const int i : restarting) server_->expectNewSender(i);
+  const auto start = Clock::now();
+  std::vector<std::string> missing;
+  const auto missingNow = [&] {
+    missing.clear();
+    for (const int i : restarting) {
+      if (!server_->answered(i)) missing.push_back(server_->vehicleName(i));
+    }
+    return !missing.empty();
+  };
+  while (keep_running()) {
+    // Not waitForAllCommands: a re-send is no lockstep timeout.
+    const Clock::time_point resend_at =
+        Clock::now() + std::chrono::duration_cast<Clock::duration>(
+                           std::chrono::duration<double>(config_.startup_resend));
+    while (missingNow() && Clock::now() < resend_at) {
+      server_->pollCommands(seconds(resend_at - Clock::now()));
+    }
+    if (missing.empty()) {
+      std::vector<std::string> names;
+      for (const int i : restarting) {
+        names.push_back(server_->vehicleName(i));
+        ++link_faults_[i].restarts;
+        link_faults_[i].restart_wait_s += seconds(Clock::now() - start);
+      }
+      listener_->onRestarted(names, seconds(Clock::now() - start));
+      snapshot();
+      return true;
+    }
+    if (seconds(Clock::now() - start) > config_.startup_timeout) {
+      *outcome = stop(pfc_lcm::world_status_t::STOPPED_LOCKSTEP_TIMEOUT,
+                      "stack_restart: no answer to step " + std::to_string(world_->step()) +
+                          " from the restarted " + join(missing) + " within startup_timeout " +
+                          std::to_string(config_.startup_timeout) + " s");
+      return false;
+    }
+    listener_->onWaitingForRestart(missing, world_->step());
+    listener_->onTime(*world_);  // a new stack's nodes need the time before they answer
+    const int64_t k = static_cast<int64_t>(world_->step());
+    for (const int i : restarting) {
+      if (server_->answered(i)) continue;
+      server_->publishState(i, vehicleStateMessage(k, world_->time(), world_->stateEstimate(i)));
+      fillRotorSpeedsMessage(k, world_->measuredRotorSpeeds(i), &rotor_msg_);
+      server_->publishRotorSpeeds(i, rotor_msg_);
+    }
+  }
+  // Shut down while waiting: the caller's loop ends.
+  return true;
+}
+
+/// Inside a stack_restart window the world waits for nobody (the hover's only vehicle is
+/// down) and would step through it in a fraction of a second: it is held to real time
+/// instead, so that a harness that kills the stack when /clock reaches the window's start
+/// (and roslaunch's respawn) act within the window. Wall time only: the steps are the same.
+void LockstepWorld::paceRestartWindow() {
+  bool down = false;
+  for (int i = 0; i < world_->vehicleCount(); ++i) {
+    down = down || world_->linkFaults(i).stack_down;
+  }
+  if (!down) {
+    restart_pacing_ = false;
+    return;
+  }
+  const auto period = std::chrono::duration_cast<Clock::duration>(
+      std::chrono::duration<double>(world_->controlPeriod()));
+  restart_tick_ = restart_pacing_ ? restart_tick_ + period : Clock::now() + period;
+  restart_pacing_ = true;
+  std::this_thread::sleep_until(restart_tick_);
 }
 
 bool LockstepWorld::endTimeReached() const {

@@ -164,6 +164,20 @@ class MujocoWorldNodelet : public nodelet::Nodelet, public bridge::LockstepListe
     NODELET_INFO_THROTTLE(5.0, "MujocoWorld: waiting for %s to answer step 0", names.c_str());
   }
 
+  void onWaitingForRestart(const std::vector<std::string>& missing, uint64_t step) override {
+    std::string names;
+    for (const std::string& n : missing) names += (names.empty() ? "" : ", ") + n;
+    NODELET_INFO_THROTTLE(5.0, "MujocoWorld: stack_restart: waiting for %s to answer step %lu",
+                          names.c_str(), static_cast<unsigned long>(step));
+  }
+
+  void onRestarted(const std::vector<std::string>& vehicles, double wall_seconds) override {
+    std::string names;
+    for (const std::string& n : vehicles) names += (names.empty() ? "" : ", ") + n;
+    NODELET_INFO("MujocoWorld: stack_restart: %s answered at t = %.2f s after %.2f s, running",
+                 names.c_str(), world_->time(), wall_seconds);
+  }
+
   void onCommandRejected(int vehicle, const bridge::ReceivedCommand& cmd) override {
     NODELET_WARN_THROTTLE(kThrottle,
                           "MujocoWorld: the autopilot of %s rejected the command of step %ld "
@@ -237,6 +251,8 @@ class MujocoWorldNodelet : public nodelet::Nodelet, public bridge::LockstepListe
       stat.add(p + "states_withheld", f.states_withheld);
       stat.add(p + "commands_lost", f.commands_lost);
       stat.add(p + "commands_delayed", f.commands_delayed);
+      stat.add(p + "restarts", f.restarts);
+      stat.add(p + "restart_wait_s", f.restart_wait_s);
     }
   }
 

@@ -9,7 +9,7 @@
 namespace passive_force_control::sim {
 namespace {
 
-constexpr std::array<std::pair<FaultKind, const char*>, 10> kNames{{
+constexpr std::array<std::pair<FaultKind, const char*>, 11> kNames{{
     {FaultKind::kGust, "gust"},
     {FaultKind::kRotorEfficiency, "rotor_efficiency"},
     {FaultKind::kRotorFailure, "rotor_failure"},
@@ -20,6 +20,7 @@ constexpr std::array<std::pair<FaultKind, const char*>, 10> kNames{{
     {FaultKind::kLcmDelay, "lcm_delay"},
     {FaultKind::kWind, "wind"},
     {FaultKind::kWireSnag, "wire_snag"},
+    {FaultKind::kStackRestart, "stack_restart"},
 }};
 
 constexpr double kMaxGust = 50.0;  // N: several times the Firefly's weight
@@ -128,6 +129,12 @@ void FaultConfig::validate() const {
       require(magnitude == 0.0, "magnitude", "has no meaning for wire_snag");
       require(duration > 0.0 && duration <= kMaxSnag, "duration",
               "must be in (0, 60] s: a snag holds the payload for a while, then lets go");
+      break;
+    case FaultKind::kStackRestart:
+      require(magnitude == 0.0, "magnitude", "has no meaning for stack_restart");
+      require(duration > 0.0 && duration <= kMaxStackRestart, "duration",
+              "must be in (0, 30] s: the window in which the stack is down (then the world "
+              "waits for the restarted stack)");
       break;
   }
   if (kind == FaultKind::kGust || kind == FaultKind::kOdometryJump || kind == FaultKind::kWind) {

@@ -345,6 +345,7 @@ void MujocoWorld::Impl::applyFaults(double time) {
         break;
       }
       case FaultKind::kOdometryDropout:
+      case FaultKind::kStackRestart:
       case FaultKind::kOdometryJump:
       case FaultKind::kLcmLoss:
       case FaultKind::kLcmDelay:
@@ -382,6 +383,20 @@ void MujocoWorld::Impl::updateOdometryFaults(double time) {
           linkPacketLost(config_.seed, index, step, LinkDirection::kCommand, f.magnitude);
     }
     if (f.kind == FaultKind::kLcmDelay) v.link.command_delay += f.magnitude;
+  }
+  // stack_restart: no state in the window (the stack is down), and at the first output time
+  // after it the start-up handshake with the new stack. Decided on the step grid only.
+  const double period = kPhysicsPeriod * kStepsPerControl;
+  for (std::size_t i = 0; i < faults.size(); ++i) {
+    const FaultConfig& f = faults[i];
+    if (f.kind != FaultKind::kStackRestart) continue;
+    Vehicle& v = vehicles_[fault_targets_[i]];
+    if (f.activeAt(time + kSampleTolerance)) {
+      v.odometry_available = false;
+      v.link.stack_down = true;
+    } else if (f.activeAt(time - period + kSampleTolerance)) {
+      v.link.restart_handshake = true;
+    }
   }
   for (Vehicle& v : vehicles_) v.estimator.setFaultOffset(v.odometry_jump);
 }

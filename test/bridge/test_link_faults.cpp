@@ -238,3 +238,150 @@ TEST(LinkFaults, PacketDrawIsAPureFunctionWithTheGivenRate) {
   EXPECT_GT(other_way, 850);  // independent draws agree about half the time
   EXPECT_LT(other_way, 1150);
 }
+
+namespace {
+
+/// stack_restart through the link: the vehicle process (its link and controller) is destroyed
+/// when the world reaches the window's start, and a new one is created once the world has
+/// re-sent the first step after the window `resends_before_restart` times, i.e. after
+/// however long the "respawn" took in wall time.
+class RestartingFleet : public TruthLog {
+ public:
+  RestartingFleet(std::string url, std::string name, double kill_time, int resends_before_restart)
+      : url_(std::move(url)),
+        name_(std::move(name)),
+        kill_time_(kill_time),
+        resends_before_restart_(resends_before_restart) {
+    first_ = std::make_unique<RecordingVehicle>(url_, name_);
+  }
+  void onTime(const sim::MujocoWorld& world) override {
+    if (!killed_ && world.time() >= kill_time_ - 1e-9) {
+      first_steps_ = first_->steps();
+      first_.reset();  // the process is gone: its link closes, nothing answers
+      killed_ = true;
+    }
+  }
+  void onWaitingForRestart(const std::vector<std::string>& missing, uint64_t step) override {
+    waited_steps.push_back(step);
+    missing_names = missing;
+    if (static_cast<int>(waited_steps.size()) == resends_before_restart_) {
+      second_ = std::make_unique<RecordingVehicle>(url_, name_);
+    }
+  }
+  void onRestarted(const std::vector<std::string>& vehicles, double) override {
+    restarted = vehicles;
+  }
+  std::vector<int64_t> firstSteps() const { return first_steps_; }
+  std::vector<int64_t> secondSteps() const {
+    return second_ ? second_->steps() : std::vector<int64_t>{};
+  }
+
+  std::vector<uint64_t> waited_steps;
+  std::vector<std::string> missing_names;
+  std::vector<std::string> restarted;
+
+ private:
+  std::string url_;
+  std::string name_;
+  double kill_time_;
+  int resends_before_restart_;
+  bool killed_ = false;
+  std::unique_ptr<RecordingVehicle> first_;
+  std::unique_ptr<RecordingVehicle> second_;
+  std::vector<int64_t> first_steps_;
+};
+
+struct RestartFlight {
+  bridge::LockstepOutcome outcome;
+  std::vector<double> log;
+  std::vector<sim::AutopilotMode> modes;
+  std::vector<int64_t> first;   // steps the first stack received
+  std::vector<int64_t> second;  // steps the restarted stack received (below kSteps)
+  std::vector<uint64_t> waited_steps;
+  std::vector<std::string> missing;
+  std::vector<std::string> restarted;
+  bridge::LockstepStatus status;
+};
+
+RestartFlight flyRestart(int resends_before_restart, double startup_timeout = 20.0) {
+  sim::WorldConfig config = bridge::test::hoverWorldConfig();
+  config.seed = 3;
+  config.faults = {fault(sim::FaultKind::kStackRestart, 1.0, 1.0, 0.0)};
+  sim::MujocoWorld world(config);
+  const std::string url = bridge::test::privateLcmUrl();
+  bridge::LcmWorldServer server(bridge::test::worldServerConfig(url, world));
+  RestartingFleet fleet(url, world.vehicleNames()[0], 1.0, resends_before_restart);
+  bridge::LockstepConfig run;
+  run.lockstep_timeout = 5.0;
+  run.startup_resend = 0.05;
+  run.startup_timeout = startup_timeout;
+  run.end_time = kSteps * world.controlPeriod();
+  bridge::LockstepWorld runner(&world, &server, run, &fleet);
+  RestartFlight f;
+  f.outcome = runner.run([] { return true; });
+  f.log = fleet.log;
+  f.modes = fleet.modes;
+  f.first = fleet.firstSteps();
+  for (const int64_t k : fleet.secondSteps()) {
+    if (k < kSteps) f.second.push_back(k);
+  }
+  f.waited_steps = fleet.waited_steps;
+  f.missing = fleet.missing_names;
+  f.restarted = fleet.restarted;
+  f.status = runner.status();
+  return f;
+}
+
+}  // namespace
+
+TEST(LinkFaults, StackRestartStepsOnWithoutTheVehicleThenWaitsForTheNewStack) {
+  // The new stack comes up after 1 and after 6 re-sends (0.05 s and 0.3 s of waiting).
+  const RestartFlight a = flyRestart(1);
+  const RestartFlight b = flyRestart(6);
+  ASSERT_FALSE(a.outcome.failed()) << a.outcome.reason;
+  ASSERT_FALSE(b.outcome.failed()) << b.outcome.reason;
+  // The first stack got steps 0..99, the world stepped through the window (100..199) without
+  // sending or waiting, and then waited at step 200 until the new stack answered it.
+  std::vector<int64_t> before;
+  std::vector<int64_t> after;
+  for (int64_t k = 0; k < 100; ++k) before.push_back(k);
+  for (int64_t k = 200; k < kSteps; ++k) after.push_back(k);
+  EXPECT_EQ(a.first, before);
+  EXPECT_EQ(a.second, after);
+  EXPECT_EQ(b.second, after);
+  EXPECT_EQ(a.waited_steps, std::vector<uint64_t>(1, 200));
+  EXPECT_EQ(b.waited_steps, std::vector<uint64_t>(6, 200));
+  EXPECT_EQ(a.missing, std::vector<std::string>{"firefly1"});
+  EXPECT_EQ(a.restarted, std::vector<std::string>{"firefly1"});
+  EXPECT_EQ(a.status.link_faults[0].states_withheld, 100u);
+  EXPECT_EQ(a.status.link_faults[0].restarts, 1u);
+  EXPECT_GT(b.status.link_faults[0].restart_wait_s, a.status.link_faults[0].restart_wait_s);
+  // No lockstep timeout; the new stack's command stream is a new sequence, not reordered.
+  EXPECT_EQ(a.status.link[0].lockstep_timeouts, 0u);
+  EXPECT_EQ(a.status.link[0].out_of_order, 0u);
+  EXPECT_EQ(a.status.link[0].late + a.status.link[0].duplicate, 0u);
+  // The autopilot failed safe in the window and flew the new stack's commands after it.
+  bool failsafe = false;
+  for (int k = 100; k < 200; ++k) failsafe = failsafe || a.modes[k] != sim::AutopilotMode::kNormal;
+  EXPECT_TRUE(failsafe);
+  EXPECT_EQ(a.modes.back(), sim::AutopilotMode::kNormal);
+  // When the new process came up changed nothing: the same truth, bit for bit.
+  ASSERT_EQ(a.log.size(), static_cast<std::size_t>(kSteps) * 10);
+  EXPECT_TRUE(sameBits(a.log, b.log, a.log.size())) << "restart timing changed the flight";
+  // Before the fault, the run is the ideal one.
+  const Flight ideal = fly(3, {});
+  EXPECT_TRUE(sameBits(a.log, ideal.log, 100 * 10));
+  EXPECT_FALSE(sameBits(a.log, ideal.log, a.log.size()));
+}
+
+TEST(LinkFaults, StackRestartThatNeverComesBackStopsTheWorldNamingIt) {
+  const RestartFlight f = flyRestart(1000000, 0.3);  // never restarted
+  ASSERT_TRUE(f.outcome.failed());
+  const int timeout_state = pfc_lcm::world_status_t::STOPPED_LOCKSTEP_TIMEOUT;
+  EXPECT_EQ(static_cast<int>(f.outcome.state), timeout_state);
+  EXPECT_NE(f.outcome.reason.find("stack_restart"), std::string::npos) << f.outcome.reason;
+  EXPECT_NE(f.outcome.reason.find("firefly"), std::string::npos) << f.outcome.reason;
+  EXPECT_NE(f.outcome.reason.find("step 200"), std::string::npos) << f.outcome.reason;
+  EXPECT_EQ(f.status.step, 200u);
+  EXPECT_TRUE(f.second.empty());
+}

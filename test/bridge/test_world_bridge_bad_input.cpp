@@ -415,6 +415,8 @@ TEST(WorldBadInput, BadFaultOverrideIsRefusedNamingTheKey) {
       {{{"fault", "wind"}}, {{"fault_magnitude", 20.0}}, "fault_magnitude"},
       {{{"fault", "wind"}}, {{"fault_magnitude", -2.0}}, "fault_magnitude"},
       {{{"fault", "wire_snag"}}, {{"fault_start", 1.0}}, "fault_duration"},
+      {{{"fault", "stack_restart"}}, {{"fault_start", 1.0}}, "fault_duration"},
+      {{{"fault", "stack_restart"}}, {{"fault_duration", 45.0}}, "fault_duration"},
   };
   for (std::size_t i = 0; i < cases.size(); ++i) {
     const std::string name = "/bad_fault_world_" + std::to_string(i);

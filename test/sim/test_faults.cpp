@@ -65,7 +65,7 @@ TEST(FaultSchedule, ParsesEveryField) {
   EXPECT_EQ(parse("{name: rotor_failure, rotor: 3}").rotor, 3);
   for (const char* name :
        {"gust", "rotor_efficiency", "rotor_failure", "odometry_dropout", "odometry_jump",
-        "wire_break", "lcm_loss", "lcm_delay", "wind", "wire_snag"}) {
+        "wire_break", "lcm_loss", "lcm_delay", "wind", "wire_snag", "stack_restart"}) {
     FaultKind kind;
     ASSERT_TRUE(faultKindFromString(name, &kind)) << name;
     EXPECT_STREQ(toString(kind), name);
@@ -114,6 +114,12 @@ TEST(FaultSchedule, BadEntriesAreRefusedNamingTheKey) {
   EXPECT_EQ(refusedKey("{name: wire_snag, duration: 61}"), "faults[0].duration");
   EXPECT_EQ(refusedKey("{name: wire_snag, duration: .nan}"), "faults[0].duration");
   EXPECT_EQ(refusedKey("{name: wire_snag, duration: 0.5, target: wire2}"), "(accepted)");
+  EXPECT_EQ(refusedKey("{name: stack_restart}"), "faults[0].duration");  // 0: it must come back
+  EXPECT_EQ(refusedKey("{name: stack_restart, duration: -1}"), "faults[0].duration");
+  EXPECT_EQ(refusedKey("{name: stack_restart, duration: 31}"), "faults[0].duration");
+  EXPECT_EQ(refusedKey("{name: stack_restart, duration: .inf}"), "faults[0].duration");
+  EXPECT_EQ(refusedKey("{name: stack_restart, duration: 2, magnitude: 1}"), "faults[0].magnitude");
+  EXPECT_EQ(refusedKey("{name: stack_restart, duration: 30, target: firefly2}"), "(accepted)");
   EXPECT_EQ(refusedKey("{name: gust, magnitude: abc}"), "faults[0].magnitude");
   EXPECT_EQ(refusedKey("{name: gust, magnitude: 3}"), "(accepted)");
 }
@@ -195,6 +201,12 @@ TEST(FaultSchedule, UnknownTargetIsRefusedByTheWorld) {
       },
       MujocoError);
   c.faults[0].target = "crane_wire";  // ends at the free weight
+  EXPECT_NO_THROW(MujocoWorld world(c));
+  c.faults[0].kind = FaultKind::kStackRestart;
+  c.faults[0].duration = 2.0;
+  c.faults[0].target = "firefly9";
+  EXPECT_THROW(MujocoWorld world(c), MujocoError);
+  c.faults[0].target = "";  // the first vehicle
   EXPECT_NO_THROW(MujocoWorld world(c));
 }
 

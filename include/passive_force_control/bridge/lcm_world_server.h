@@ -82,6 +82,10 @@ class LcmWorldServer {
   /// awaited (counts as answered, with no command). A command for the step is still taken.
   void skipAnswer(int vehicle);
 
+  /// A new process answers for `vehicle` from now on (stack_restart): its command stream
+  /// starts a new sequence (not counted as reordered).
+  void expectNewSender(int vehicle) { vehicles_.at(vehicle).command_seq.expectNewSender(); }
+
   /// Publish functions fill in `seq` (per channel) themselves.
   void publishState(int vehicle, pfc_lcm::vehicle_state_t state);
   void publishRotorSpeeds(int vehicle, pfc_lcm::rotor_speeds_t speeds);

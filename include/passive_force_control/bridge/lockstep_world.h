@@ -84,6 +84,12 @@ class LockstepListener {
   /// After each control period, before the next step opens: ground truth, tf, markers.
   virtual void onStepped(const sim::MujocoWorld& /*world*/) {}
   virtual void onWaitingForStart(const std::vector<std::string>& /*missing*/) {}
+  /// After a stack_restart window: step `step` is re-sent to the restarting vehicles that
+  /// have not answered it yet (`missing`), every startup_resend, until they do.
+  virtual void onWaitingForRestart(const std::vector<std::string>& /*missing*/, uint64_t /*step*/) {
+  }
+  /// Every restarting vehicle answered (after `wall_seconds` of waiting).
+  virtual void onRestarted(const std::vector<std::string>& /*vehicles*/, double /*wall_seconds*/) {}
   virtual void onStarted(double /*wall_seconds*/) {}
   /// The autopilot refused a command the link accepted (stamp older than its last one, ...).
   virtual void onCommandRejected(int /*vehicle*/, const ReceivedCommand& /*command*/) {}
@@ -101,6 +107,8 @@ struct LinkFaultCounters {
   uint64_t states_withheld = 0;   // steps whose state was not sent (odometry_dropout, lcm_loss)
   uint64_t commands_lost = 0;     // answers received and discarded (lcm_loss)
   uint64_t commands_delayed = 0;  // answers applied later than their step (lcm_delay)
+  uint64_t restarts = 0;          // start-up handshakes after a stack_restart window
+  double restart_wait_s = 0.0;    // wall time the world waited for them (all of them)
 };
 
 /// Diagnostics numbers, copied at the end of each step (readable from any thread).
@@ -123,7 +131,11 @@ struct LockstepStatus {
 ///     answered it (or startup_timeout: stop);
 ///   each step k: apply the answers to k -> 10 physics steps -> ground truth -> open k+1, send
 ///     its states and rotor speeds -> end_time? -> wait for every answer to k+1 (lockstep,
-///     lockstep_timeout: stop) or take what arrives until the paced tick (no lockstep).
+///     lockstep_timeout: stop) or take what arrives until the paced tick (no lockstep);
+///   stack_restart: a vehicle's states are withheld in the window (not awaited), the window is
+///     stepped at most at real time (the restart of a process takes wall time: the harness's
+///     kill lands in the window), and the first step after it is re-sent to that vehicle like
+///     step 0 until the new stack answers it.
 /// What answers a step is LcmWorldServer's business (today: a command whose `step` is k); the
 /// runner only asks it whether every vehicle answered, so a stricter answer (e.g. one computed
 /// through the whole vehicle chain from state k) changes the server and the bridge, not this.
@@ -147,6 +159,8 @@ class LockstepWorld {
  private:
   bool start(const std::function<bool()>& keep_running, LockstepOutcome* outcome);
   bool loop(const std::function<bool()>& keep_running, LockstepOutcome* outcome);
+  bool restartHandshake(const std::function<bool()>& keep_running, LockstepOutcome* outcome);
+  void paceRestartWindow();
   void applyCommands();
   void publishVehicles();
   void publishGroundTruth();
@@ -180,6 +194,8 @@ class LockstepWorld {
   Pacer::Clock::time_point rtf_window_start_wall_{};
   double rtf_window_start_sim_ = 0.0;
   Pacer::Clock::time_point run_start_wall_{};
+  Pacer::Clock::time_point restart_tick_{};  // real-time pacing of a stack_restart window
+  bool restart_pacing_ = false;
   double run_start_sim_ = 0.0;
   bool running_ = false;
 

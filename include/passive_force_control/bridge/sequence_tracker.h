@@ -22,6 +22,12 @@ class SequenceTracker {
   explicit SequenceTracker(int restart_after = 5);
 
   SequenceResult observe(int64_t seq);
+  /// A new sender is known to take over (a restarted vehicle stack): its first message is
+  /// kFirst, whatever its seq. The counters keep what they counted.
+  void expectNewSender() {
+    started_ = false;
+    backward_run_ = 0;
+  }
 
   bool started() const { return started_; }
   int64_t last() const { return last_; }

@@ -21,6 +21,8 @@ enum class FaultKind {
   kLcmDelay,         // the target's commands are applied `magnitude` s late
   kWind,             // air moving at `magnitude` m/s along `direction`: drag on the target
   kWireSnag,         // the payload end of wire `target` is held where it was for `duration` s
+  kStackRestart,     // the target's stack restarts: states withheld for `duration` s, then the
+                     // world waits for the new stack's first answer (a start-up handshake)
 };
 
 const char* toString(FaultKind kind);
@@ -56,6 +58,9 @@ constexpr double kMaxLcmDelay = 5.0;
 constexpr double kMaxWind = 15.0;
 /// The longest wire_snag (s).
 constexpr double kMaxSnag = 60.0;
+/// The longest stack_restart window (s): the world's autopilot holds 2 s, then descends at
+/// 0.3 m/s; a longer window only measures the descent.
+constexpr double kMaxStackRestart = 30.0;
 /// Whether a fault acts on a wire (its target names a tendon) rather than on a vehicle.
 inline bool targetsWire(FaultKind kind) {
   return kind == FaultKind::kWireBreak || kind == FaultKind::kWireSnag;
@@ -75,6 +80,11 @@ struct LinkFaults {
   bool state_lost = false;     // the state (and rotor speeds) of this step is not sent
   bool command_lost = false;   // the answer to this step is received and discarded
   double command_delay = 0.0;  // s: the answer to this step is applied this much later
+  /// The first step after a stack_restart window: the world re-sends this step's state until
+  /// the restarted stack answers it (startup_resend, startup_timeout), as at step 0.
+  bool restart_handshake = false;
+  /// Inside a stack_restart window: the stack is down (its states are withheld).
+  bool stack_down = false;
 };
 
 /// Which faults are active at a time: a pure function of the list and t, so that the
