@@ -37,6 +37,7 @@
   <arg name="fault_target" default=""/>
   <arg name="fault_only" default="false" doc="end the run at the fault's evaluation end (no step, no pull)"/>
   <arg name="fault_recovery_window" default="4.0" doc="s after the fault's end in which it must recover"/>
+  <arg name="respawn" default="$(eval fault == 'stack_restart')" doc="the vehicle manager respawns (stack_restart; a scene YAML with one needs respawn:=true)"/>
   <!-- The driver loads the world nodelet once the vehicle stack is up and connected to it. -->
   <include file="$(find passive_force_control)/launch/world.launch">
     <arg name="load" value="false"/>
@@ -71,6 +72,7 @@
     <arg name="lcm_url" value="$(arg lcm_url)"/>
     <arg name="record_bag" value="$(arg out_dir)/$(arg mav_name).bag"/>
     <arg name="wait_for_first_reference" value="true"/>
+    <arg name="respawn" value="$(arg respawn)"/>
   </include>
 
   <node pkg="passive_force_control" type="scenario_hover.py" name="hover_driver"

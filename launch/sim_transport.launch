@@ -29,6 +29,7 @@
   <arg name="fault_magnitude" default=""/>
   <arg name="fault_target" default=""/>
   <arg name="fault_recovery_window" default="4.0" doc="s after the fault's end in which it must recover"/>
+  <arg name="respawn" default="$(eval fault == 'stack_restart')" doc="the vehicle managers respawn (stack_restart; a scene YAML with one needs respawn:=true)"/>
   <!-- The driver loads the world nodelet once every stack is up and connected to it. -->
   <include file="$(find passive_force_control)/launch/world.launch">
     <arg name="load" value="false"/>
@@ -63,6 +64,7 @@
     <arg name="estimator" value="$(arg estimator)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
     <arg name="wait_for_first_reference" value="true"/>
+    <arg name="respawn" value="$(arg respawn)"/>
   </include>
   <include file="$(find passive_force_control)/launch/vehicle.launch">
     <arg name="mav_name" value="firefly2"/>
@@ -71,6 +73,7 @@
     <arg name="estimator" value="$(arg estimator)"/>
     <arg name="lcm_url" value="$(arg lcm_url)"/>
     <arg name="wait_for_first_reference" value="true"/>
+    <arg name="respawn" value="$(arg respawn)"/>
   </include>
 
   <node pkg="passive_force_control" type="scenario_transport.py" name="transport_driver"

@@ -31,6 +31,9 @@
   <arg name="num_worker_threads" default="2" doc="the manager's worker threads (docs/performance.md)"/>
   <arg name="chain_queue" default="" doc="non-empty: the estimator, admittance and MPC serve their inputs and timers on one shared callback queue and thread of this name instead of the manager's worker threads (docs/performance.md); empty: the manager's"/>
   <arg name="record_bag" default="" doc="path of the vehicle's flight log (FlightRecorder, vehicle preset); empty = off"/>
+  <arg name="respawn" default="false" doc="false: the manager is required (its death ends the launch); true: the manager and the nodelet loaders respawn (stack_restart, docs/faults.md)"/>
+  <arg name="respawn_delay" default="1.0" doc="s before the recorder's loader is restarted (respawn:=true), so it does not race the respawning manager; the other loaders wait 2 s more, so the new flight log is open before the new stack answers its first state"/>
+  <arg name="stack_respawn_delay" value="$(eval float(arg('respawn_delay')) + 2.0)"/>
   <!-- Driver-side topics (relative to the vehicle namespace); onboard.launch remaps them. -->
   <arg name="odometry_topic" default="odometry"/>
   <arg name="rotor_speeds_topic" default="rotor_speeds"/>
@@ -42,7 +45,8 @@
     <remap from="odometry" to="$(arg odometry_topic)"/>
     <remap from="rotor_speeds" to="$(arg rotor_speeds_topic)"/>
     <remap from="command/attitude_thrust" to="$(arg command_topic)"/>
-    <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen" required="true">
+    <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"
+          required="$(eval not respawn)" respawn="$(arg respawn)">
       <param name="num_worker_threads" value="$(arg num_worker_threads)"/>
     </node>
     <!-- The nodelet loaders below only load their nodelet and keep its bond (steady-clock
@@ -52,11 +56,15 @@
     <remap unless="$(arg publish_clock)" from="/clock" to="/clock_unused_by_nodelet_loaders"/>
     <include if="$(eval record_bag != '')" file="$(find passive_force_control)/launch/include/flight_recorder.launch.xml">
       <arg name="manager" value="$(arg manager)"/>
+      <arg name="respawn" value="$(arg respawn)"/>
+      <arg name="respawn_delay" value="$(arg respawn_delay)"/>
       <arg name="bag_file" value="$(arg record_bag)"/>
       <arg name="preset" value="vehicle"/>
     </include>
     <include if="$(arg with_bridge)" file="$(find passive_force_control)/launch/include/hardware_bridge.launch.xml">
       <arg name="manager" value="$(arg manager)"/>
+      <arg name="respawn" value="$(arg respawn)"/>
+      <arg name="respawn_delay" value="$(arg stack_respawn_delay)"/>
       <arg name="mav_name" value="$(arg mav_name)"/>
       <arg name="lcm_url" value="$(arg lcm_url)"/>
       <arg name="publish_clock" value="$(arg publish_clock)"/>
@@ -64,6 +72,8 @@
     </include>
     <include if="$(arg with_estimator)" file="$(find passive_force_control)/launch/include/force_estimator.launch.xml">
       <arg name="manager" value="$(arg manager)"/>
+      <arg name="respawn" value="$(arg respawn)"/>
+      <arg name="respawn_delay" value="$(arg stack_respawn_delay)"/>
       <arg name="mav_name" value="$(arg mav_name)"/>
       <arg name="vehicle_config" value="$(arg vehicle_config)"/>
       <arg name="estimator_config" value="$(arg estimator_config)"/>
@@ -72,6 +82,8 @@
     </include>
     <include if="$(arg with_admittance)" file="$(find passive_force_control)/launch/include/admittance.launch.xml">
       <arg name="manager" value="$(arg manager)"/>
+      <arg name="respawn" value="$(arg respawn)"/>
+      <arg name="respawn_delay" value="$(arg stack_respawn_delay)"/>
       <arg name="mav_name" value="$(arg mav_name)"/>
       <arg name="admittance_config" value="$(arg admittance_config)"/>
       <arg name="chain_lockstep" value="$(arg chain)"/>
@@ -79,6 +91,8 @@
     </include>
     <include if="$(arg with_mpc)" file="$(find passive_force_control)/launch/include/linear_mpc.launch.xml">
       <arg name="manager" value="$(arg manager)"/>
+      <arg name="respawn" value="$(arg respawn)"/>
+      <arg name="respawn_delay" value="$(arg stack_respawn_delay)"/>
       <arg name="mav_name" value="$(arg mav_name)"/>
       <arg name="vehicle_config" value="$(arg vehicle_config)"/>
       <arg name="mpc_config" value="$(arg mpc_config)"/>
@@ -90,6 +104,8 @@
     </include>
     <include if="$(arg markers)" file="$(find passive_force_control)/launch/include/vehicle_markers.launch.xml">
       <arg name="manager" value="$(arg manager)"/>
+      <arg name="respawn" value="$(arg respawn)"/>
+      <arg name="respawn_delay" value="$(arg stack_respawn_delay)"/>
       <arg name="mav_name" value="$(arg mav_name)"/>
     </include>
   </group>

@@ -24,6 +24,7 @@ from pfc_scenario import fault_outcome
 from pfc_scenario import node
 from pfc_scenario import outputs
 from pfc_scenario import plots
+from pfc_scenario import restart
 from pfc_scenario import scene
 from pfc_scenario import stack
 
@@ -133,6 +134,8 @@ class Driver:
         self.recovery_window = float(node.checked_param(
             "fault_recovery_window", 4.0, node.is_positive, "must be > 0 s"))
         self.fault_window = fault_outcome.fault_window(self.faults, self.end_time)
+        # stack_restart: the harness kills the vehicle's manager at the fault's start.
+        self.restarter = restart.StackRestarter(self.faults, self.mav, self.out_dir, TAG)
         # ~fault_only: end the run at the fault's evaluation end (no step, no pull: rostests).
         self.fault_only = bool(rospy.get_param("~fault_only", False))
         if self.fault_window is not None:
@@ -161,16 +164,19 @@ class Driver:
                       "%.1f-%.1f s; %.1f s of sim time", TAG, self.takeoff_start,
                       self.hover_height, self.step_size, self.step_time, self.pull_force,
                       self.pull_start, self.pull_end, self.end_time)
-        return {self.traj_pub: plan.message()}, self.end_time, plan
+        message = plan.message()
+        self.restarter.set_plan(self.mav, self.traj_pub, message)
+        return {self.traj_pub: message}, self.end_time, plan
 
     def run(self):
         outputs.clear_stale_metrics(self.out_dir)
         ran = stack.fly_planned(TAG, [self.mav], self.inputs, {self.mav: [self.traj_pub]},
-                                self.plan)
+                                self.plan, on_tick=self.restarter.on_tick)
         if ran is None:
             return
         plan, rtf = ran
-        bags = pbag.close_flight_logs(pbag.flight_logs(self.out_dir, [self.mav]))
+        logs, earlier = restart.flight_logs(self.out_dir, [self.mav], self.faults, self.mav)
+        bags = earlier + pbag.close_flight_logs(logs)
         self.write(self.analyse(bags, plan), rtf)
 
     def analyse(self, bags, plan):
@@ -210,7 +216,9 @@ class Driver:
         t_e = a["est"][0]
         inside = (t_e >= start - 1e-6) & (t_e < end - 1e-6)
         steps = int(round((end - start) / 0.01))
-        m["fault_odometry_missing"] = float(steps - np.count_nonzero(inside)) if steps else 0.0
+        # Distinct stamps: a start-up handshake's re-sends repeat one step's odometry.
+        m["fault_odometry_missing"] = (float(steps - len(np.unique(t_e[inside])))
+                                       if steps else 0.0)
         m["fault_odometry_max_gap_s"] = pbag.max_gap(t_e, start, end) if end > start else 0.0
         m["fault_true_force_max_N"] = float(np.max(np.linalg.norm(
             a["w"][(t >= start) & (t <= max(end, start + 0.01))], axis=1)))
@@ -218,6 +226,13 @@ class Driver:
         m["log_truth_max_gap_s"] = pbag.max_gap(t, t0, t[-1])
         m["log_odometry_max_gap_outside_fault_s"] = max(
             pbag.max_gap(t_e, t0, start), pbag.max_gap(t_e, end + 0.02, t_e[-1]))
+        restarts = restart.restart_faults(self.faults, self.mav)
+        if restarts:
+            # The restarted stack's first odometry stamp
+            # (the world's handshake step, the window's end, less the estimate's latency).
+            m["restart_count"] = float(len(self.restarter.log))
+            after = t_e[t_e > restarts[-1][1]]
+            m["restart_first_odometry_s"] = float(after[0]) if len(after) else float("nan")
         return m
 
     def tracking(self, t, ref, p):

@@ -20,6 +20,7 @@ from pfc_scenario import node
 from pfc_scenario import outputs
 from pfc_scenario import payload
 from pfc_scenario import plots
+from pfc_scenario import restart
 from pfc_scenario import stack
 from pfc_scenario import trajectory as ptraj
 from pfc_scenario.transport_plan import Schedule, admittance_stiffness_z, load_config
@@ -32,12 +33,12 @@ STACK_INPUTS = ("desired_trajectory", "rotor_speeds", "external_wrench", "refere
 
 
 
-def fly(cfg, names):
+def fly(cfg, names, restarter=None):
     """Connects a latched trajectory publisher to every vehicle's stack, loads the world, plans
     from its state at t = 0 and sends every vehicle's whole profile as one trajectory stamped on
     sim time (the stacks answer no step before it has come, so no input depends on wall-clock
-    timing), then sleeps until 1 s after the schedule's end. Returns the schedule, or None on
-    ROS shutdown."""
+    timing), then sleeps until 1 s after the schedule's end (calling restarter.on_tick: the
+    stack_restart harness, which also gets each plan). Returns the schedule, or None on ROS shutdown."""
     pubs = {n: ptraj.trajectory_publisher(n) for n in names}
     for n in names:
         stack.wait_for_vehicle_stack(n, STACK_INPUTS, publishers=(pubs[n],))
@@ -47,8 +48,12 @@ def fly(cfg, names):
         rospy.loginfo("transport: master %s, slaves %s, %.0f s of sim time", cfg["master"],
                       cfg["slaves"], schedule.end - schedule.t0)
         for name, prof in schedule.profiles.items():
-            pubs[name].publish(ptraj.profile_trajectory(prof, schedule.t0, schedule.end + 1.0))
-        if not stack.run_until(schedule.end + 1.0, world, TAG):
+            message = ptraj.profile_trajectory(prof, schedule.t0, schedule.end + 1.0)
+            if restarter is not None:
+                restarter.set_plan(name, pubs[name], message)
+            pubs[name].publish(message)
+        if not stack.run_until(schedule.end + 1.0, world, TAG,
+                               on_tick=restarter.on_tick if restarter is not None else None):
             return None
         return schedule
 
@@ -243,13 +248,17 @@ def main():
         raise ValueError("the slave's k_z must be > 0 for the altitude-loss prediction")
     outputs.clear_stale_metrics(out_dir)
     names = [cfg["master"]] + list(cfg["slaves"])
-    schedule = fly(cfg, names)
-    if schedule is None:
-        return 0
-    bags = bagtools.close_flight_logs(bagtools.flight_logs(out_dir, names))
     faults = fault_outcome.run_faults(rospy.get_param("~world_config"), {
         k: rospy.get_param("~" + k, "") for k in
         ("fault", "fault_start", "fault_duration", "fault_target")})
+    # stack_restart: the harness kills the target's manager at the fault's start (an empty
+    # target is the world's first vehicle, the master).
+    restarter = restart.StackRestarter(faults, names[0], out_dir, TAG)
+    schedule = fly(cfg, names, restarter)
+    if schedule is None:
+        return 0
+    logs, earlier = restart.flight_logs(out_dir, names, faults, names[0])
+    bags = earlier + bagtools.close_flight_logs(logs)
     recovery_window = float(rospy.get_param("~fault_recovery_window", 4.0))
     if not (math.isfinite(recovery_window) and recovery_window > 0.0):
         raise ValueError("~fault_recovery_window must be > 0 s")

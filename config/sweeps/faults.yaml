@@ -5,6 +5,8 @@
 # lift hold of config/scenarios/transport_faults.yaml, 8.96-16.96 s). Vehicle faults hit the
 # hover's only vehicle and the transport's slave (firefly2); wire_break and wire_snag the slave's
 # wire. wind is permanent from its start (a constant 2 m/s along +x: the launch line's direction).
+# stack_restart kills the target's nodelet manager at the start (respawned by roslaunch; the
+# world withholds its states for 1 s, then waits for the new stack: docs/faults.md).
 scenarios: [hover, transport]
 seeds: [1]
 timeout: 900
@@ -75,3 +77,9 @@ cases:
     fault_start: {transport: 10.5}
     fault_duration: 0.5
     fault_target: {transport: wire2}
+  stack_restart_1s:
+    scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
+    fault: stack_restart
+    fault_start: {hover: 7.0, transport: 10.5}
+    fault_duration: 1.0
+    fault_target: {hover: firefly1, transport: firefly2}

@@ -8,6 +8,8 @@
      The bag is written as BAG.active and renamed to BAG when closed (~close service or unload). -->
 <launch>
   <arg name="manager" doc="nodelet manager to load into (same process as the recorded publishers)"/>
+  <arg name="respawn" default="false" doc="the loader respawns (vehicle.launch respawn:=true: the manager may be restarted)"/>
+  <arg name="respawn_delay" default="0"/>
   <arg name="bag_file" doc="path of the bag (.bag); missing folders are created"/>
   <arg name="preset" default="vehicle" doc="vehicle | world: config/flight_recorder_PRESET.yaml"/>
   <arg name="config_files" default="$(find passive_force_control)/config/flight_recorder.yaml $(find passive_force_control)/config/flight_recorder_$(arg preset).yaml"
@@ -17,7 +19,8 @@
   <arg name="required" default="false"/>
 
   <node pkg="nodelet" type="nodelet" name="$(arg name)" args="load passive_force_control/FlightRecorder $(arg manager)"
-        output="screen" required="$(arg required)">
+        output="screen" required="$(arg required)"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <param name="config_files" value="$(arg config_files)"/>
     <param name="bag_file" value="$(arg bag_file)"/>
     <param if="$(eval topics != '')" name="topics" value="$(arg topics)"/>

@@ -3,6 +3,8 @@
      <mav>/rotor_speeds -> odometry, rotor_speeds; command/attitude_thrust -> LCM <mav>/command. -->
 <launch>
   <arg name="manager"/>
+  <arg name="respawn" default="false" doc="the loader respawns (vehicle.launch respawn:=true: the manager may be restarted)"/>
+  <arg name="respawn_delay" default="0"/>
   <arg name="mav_name"/>
   <arg name="lcm_url" default="udpm://239.255.76.67:7667?ttl=0"/>
   <arg name="vehicle_config" default="$(find passive_force_control)/config/firefly.yaml"/>
@@ -12,7 +14,8 @@
   <arg name="allow_network" default="false" doc="accept an LCM URL that leaves the host (ttl >= 1: world and vehicle on different machines, docs/security.md)"/>
 
   <node pkg="nodelet" type="nodelet" name="hardware_bridge"
-        args="load passive_force_control/HardwareBridge $(arg manager)" output="screen" required="true">
+        args="load passive_force_control/HardwareBridge $(arg manager)" output="screen" required="$(eval not respawn)"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <param name="mav_name" value="$(arg mav_name)"/>
     <param name="lcm_url" value="$(arg lcm_url)"/>
     <param name="vehicle_config" value="$(arg vehicle_config)"/>

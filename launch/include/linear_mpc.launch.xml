@@ -3,6 +3,8 @@
      command/attitude_thrust (one per odometry message), predicted_trajectory; /diagnostics. -->
 <launch>
   <arg name="manager"/>
+  <arg name="respawn" default="false" doc="the loader respawns (vehicle.launch respawn:=true: the manager may be restarted)"/>
+  <arg name="respawn_delay" default="0"/>
   <arg name="mav_name"/>
   <arg name="vehicle_config" default="$(find passive_force_control)/config/firefly.yaml"/>
   <arg name="mpc_config" default="$(find passive_force_control)/config/linear_mpc.yaml"/>
@@ -12,7 +14,8 @@
   <arg name="wait_for_first_reference" default="false"/>
   <arg name="reference_timeout" default="0.5"/>
   <node pkg="nodelet" type="nodelet" name="linear_mpc"
-        args="load passive_force_control/LinearMpc $(arg manager)" output="screen">
+        args="load passive_force_control/LinearMpc $(arg manager)" output="screen"
+        respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <param name="config_files" value="$(arg mpc_config)"/>
     <param if="$(eval admittance_config != '')" name="admittance_config_files" value="$(arg admittance_config)"/>
     <param name="vehicle_config" value="$(arg vehicle_config)"/>

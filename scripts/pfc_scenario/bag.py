@@ -182,7 +182,12 @@ def read_topics(bag_path, extractors, until=None):
                 rows[topic][1].append(extractors[topic](msg))
     out = {}
     for topic, (ts, vs) in rows.items():
-        out[topic] = (np.asarray(ts, dtype=float), np.asarray(vs, dtype=float))
+        t, v = np.asarray(ts, dtype=float), np.asarray(vs, dtype=float)
+        if len(paths) > 1 and len(t):
+            # One topic from several bags (a restarted vehicle's two flight logs): in time order.
+            order = np.argsort(t, kind="stable")
+            t, v = t[order], v[order]
+        out[topic] = (t, v)
     return out
 
 

@@ -237,7 +237,8 @@ class WallClock:
         return (rospy.Time.now().to_sec() - self.sim0) / max(wall, 1e-9)
 
 
-def fly_planned(tag, mavs, stack_inputs, publishers, plan, from_initial_state=True):
+def fly_planned(tag, mavs, stack_inputs, publishers, plan, from_initial_state=True,
+                on_tick=None):
     """The lockstep scenario's run, no input on wall-clock timing: waits until every vehicle
     manager `/<mav>/<mav>_manager` has subscribed `stack_inputs` and each publisher in
     `publishers` ({mav: [publisher]}) has a subscriber, loads the world (it waits at step 0 for
@@ -246,8 +247,8 @@ def fly_planned(tag, mavs, stack_inputs, publishers, plan, from_initial_state=Tr
     message and runs until end_time. A plan that does not need the initial state
     (from_initial_state False: plan(None)) is published before the world is loaded, so it is
     there before the first step whatever the machine's load; the world's initial state is then
-    only checked (every vehicle in it). Returns (result, real-time factor), None on ROS
-    shutdown."""
+    only checked (every vehicle in it). on_tick(now) is called in the run loop (run_until),
+    e.g. restart.StackRestarter's. Returns (result, real-time factor), None on ROS shutdown."""
     for mav in mavs:
         wait_for_vehicle_stack(mav, stack_inputs, publishers=publishers.get(mav, ()))
     early = None
@@ -265,7 +266,7 @@ def fly_planned(tag, mavs, stack_inputs, publishers, plan, from_initial_state=Tr
         else:
             _, end_time, result = early
         clock = WallClock()
-        if not run_until(end_time, world, tag):
+        if not run_until(end_time, world, tag, on_tick=on_tick):
             return None
         return result, clock.real_time_factor()
 
