@@ -182,7 +182,12 @@ def read_topics(bag_path, extractors, until=None):
                 rows[topic][1].append(extractors[topic](msg))
     out = {}
     for topic, (ts, vs) in rows.items():
-        out[topic] = (np.asarray(ts, dtype=float), np.asarray(vs, dtype=float))
+        t, v = np.asarray(ts, dtype=float), np.asarray(vs, dtype=float)
+        if len(paths) > 1 and len(t):
+            # One topic from several bags (a restarted vehicle's two flight logs): in time order.
+            order = np.argsort(t, kind="stable")
+            t, v = t[order], v[order]
+        out[topic] = (t, v)
     return out
 
 
@@ -192,8 +197,12 @@ def estimator_impacts(bag_path, vehicles):
     a flight without a collision; a run where it is not 0 says the estimate jumped."""
     topics = {"/%s/force_estimator_status" % mav: (lambda m: [float(m.impacts)])
               for mav in vehicles}
-    data = read_topics(bag_path, topics)
-    return float(sum(v[-1, 0] for _, v in data.values() if len(v)))
+    total = 0.0
+    # Per bag: a restarted stack (its second flight log) counts from 0 again.
+    for path in [bag_path] if isinstance(bag_path, str) else list(bag_path):
+        data = read_topics(path, topics)
+        total += float(sum(v[-1, 0] for _, v in data.values() if len(v)))
+    return total
 
 
 def resample(t_src, v_src, t_dst):
