@@ -289,33 +289,72 @@ void UsqueForceEstimator::predict(double dt, const model::RotorVector& rotor_spe
   const double a = params_.mrp_a;
 
   // Sigma points of the error state around the mean (chi_0 = 0), mapped to full states and
-  // propagated through the process model of eq. 10.
+  // propagated through the process model of eq. 10. The rotor-speed terms are the same for all
+  // of them. Column c of the lower Cholesky factor perturbs only error-state rows >= c (its
+  // upper triangle stays zero), so chi_{c+1} and chi_{c+1+n} leave the states before block c
+  // at the mean's values, and the model's pieces that read only those states are chi_0's:
+  // rotorForceWorld reads q, v (c >= kAngularVelocity); rateTorques and the attitude step read
+  // q, omega (c >= kForce); the position step reads p, v (c >= kAttitude). The same values
+  // through the same operations: identical to propagating every piece again.
+  const model::RotorTerms rotor = dynamics_.rotorTerms(rotor_speeds);
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();  // chi_0, added as to every chi_j
+  model::RigidBodyState mean_state;
+  mean_state.position = body_.position + zero;
+  mean_state.velocity = body_.velocity + zero;
+  mean_state.orientation = body_.orientation * quaternionFromMrp(zero, a);
+  mean_state.angular_velocity = body_.angular_velocity + zero;
+  model::ExternalWrench mean_wrench;
+  mean_wrench.force = wrench_.force + zero;
+  mean_wrench.yaw_torque = wrench_.yaw_torque + 0.0;
+  const Eigen::Vector3d mean_force_world = dynamics_.rotorForceWorld(mean_state, rotor);
+  const model::RateTorques mean_rate = dynamics_.rateTorques(mean_state.angular_velocity, rotor);
+  const model::RigidBodyState mean_next = dynamics_.step(mean_state, rotor, mean_wrench, dt);
+
   for (int j = 0; j < kSigmaCount; ++j) {
-    ErrorVector delta;
+    auto col = sigma_errors_.col(j);
     if (j == 0) {
-      delta.setZero();
-    } else if (j <= kErrorDim) {
-      delta = sqrt_covariance_.col(j - 1);
+      col.segment<3>(kPosition) = mean_next.position;
+      col.segment<3>(kVelocity) = mean_next.velocity;
+      col.segment<3>(kAngularVelocity) = mean_next.angular_velocity;
+      col.segment<3>(kForce) = decay * mean_wrench.force;
+      col[kTorque] = decay * mean_wrench.yaw_torque;
+      sigma_orientations_[0] = mean_next.orientation;
+      continue;
+    }
+    const int c = (j - 1) % kErrorDim;  // the Cholesky column of chi_j
+    ErrorVector delta;
+    if (j <= kErrorDim) {
+      delta = sqrt_covariance_.col(c);
     } else {
-      delta = -sqrt_covariance_.col(j - 1 - kErrorDim);
+      delta = -sqrt_covariance_.col(c);
     }
     model::RigidBodyState s;
     s.position = body_.position + delta.segment<3>(kPosition);
     s.velocity = body_.velocity + delta.segment<3>(kVelocity);
-    s.orientation = body_.orientation * quaternionFromMrp(delta.segment<3>(kAttitude), a);
+    s.orientation = c >= kAngularVelocity
+                        ? mean_state.orientation
+                        : body_.orientation * quaternionFromMrp(delta.segment<3>(kAttitude), a);
     s.angular_velocity = body_.angular_velocity + delta.segment<3>(kAngularVelocity);
     model::ExternalWrench w;
     w.force = wrench_.force + delta.segment<3>(kForce);
     w.yaw_torque = wrench_.yaw_torque + delta[kTorque];
 
-    const model::RigidBodyState next = dynamics_.step(s, rotor_speeds, w, dt);
-    auto col = sigma_errors_.col(j);
-    col.segment<3>(kPosition) = next.position;
-    col.segment<3>(kVelocity) = next.velocity;
-    col.segment<3>(kAngularVelocity) = next.angular_velocity;
+    // FireflyDynamics::step from its pieces, shared ones taken from chi_0.
+    const model::StateDerivative d = dynamics_.derivative(
+        rotor, c >= kAngularVelocity ? mean_force_world : dynamics_.rotorForceWorld(s, rotor),
+        c >= kForce ? mean_rate : dynamics_.rateTorques(s.angular_velocity, rotor), w);
+    col.segment<3>(kPosition) = c >= kAttitude
+                                    ? mean_next.position
+                                    : model::FireflyDynamics::euler(s.position, s.velocity, dt);
+    col.segment<3>(kVelocity) =
+        model::FireflyDynamics::euler(s.velocity, d.linear_acceleration, dt);
+    col.segment<3>(kAngularVelocity) =
+        model::FireflyDynamics::euler(s.angular_velocity, d.angular_acceleration, dt);
     col.segment<3>(kForce) = decay * w.force;
     col[kTorque] = decay * w.yaw_torque;
-    sigma_orientations_[j] = next.orientation;
+    sigma_orientations_[j] = c >= kForce
+                                 ? mean_next.orientation
+                                 : model::integrateBodyRate(s.orientation, s.angular_velocity, dt);
   }
   // Attitude errors relative to the propagated chi_0 (USQUE): e_j = MRP(q_0^-1 q_j).
   const Eigen::Quaterniond q_ref = sigma_orientations_[0];

@@ -87,3 +87,43 @@ TEST(FireflyDynamics, QuaternionUnitAndTorqueFreeSpinConservesMomentum) {
   // Forward Euler on omega drifts O(dt): 10 s of spin keeps |h| within 1 %.
   EXPECT_LT((h1 - h0).norm() / h0.norm(), 0.01);
 }
+
+// The pieces (rotorTerms, rotorForceWorld, rateTorques) are what derivative() and step() are
+// made of: the estimator's sigma points share them, which is only exact if composing them
+// gives the very same bits as the one-call forms.
+TEST(FireflyDynamics, PiecesComposeBitForBitToDerivativeAndStep) {
+  const FireflyParameters p;
+  const FireflyDynamics dyn(p);
+  RigidBodyState s;
+  s.position = Eigen::Vector3d(0.3, -1.2, 2.0);
+  s.velocity = Eigen::Vector3d(1.1, -0.7, 0.4);
+  s.orientation = quaternionFromRollPitchYaw(0.2, -0.3, 1.1);
+  s.angular_velocity = Eigen::Vector3d(0.5, -0.8, 0.3);
+  ExternalWrench ext;
+  ext.force = Eigen::Vector3d(0.4, -0.9, -2.5);
+  ext.yaw_torque = 0.07;
+  RotorVector n;
+  n << 510.0, 530.0, 490.0, 505.0, 520.0, 480.0;
+
+  const RotorTerms r = dyn.rotorTerms(n);
+  EXPECT_NEAR(r.drag_gain, -p.drag_coefficient * n.sum(), 1e-12);
+  EXPECT_NEAR(r.gyroscopic_gain, p.rotor_inertia * p.rotor_directions.dot(n), 1e-12);
+  EXPECT_TRUE(r.wrench == dyn.allocation().wrench(n));
+
+  const StateDerivative whole = dyn.derivative(s, n, ext);
+  const StateDerivative pieces =
+      dyn.derivative(r, dyn.rotorForceWorld(s, r), dyn.rateTorques(s.angular_velocity, r), ext);
+  EXPECT_TRUE(whole.linear_acceleration == pieces.linear_acceleration);
+  EXPECT_TRUE(whole.angular_acceleration == pieces.angular_acceleration);
+  EXPECT_GT(whole.linear_acceleration.norm(), 0.1);  // a state where every term matters
+  EXPECT_GT(dyn.rotorDrag(s, r).norm(), 1e-3);
+  EXPECT_GT(dyn.gyroscopicTorque(s.angular_velocity, r).norm(), 1e-6);
+
+  const RigidBodyState a = dyn.step(s, n, ext, 0.01);
+  const RigidBodyState b = dyn.step(s, r, ext, 0.01);
+  EXPECT_TRUE(a.position == b.position);
+  EXPECT_TRUE(a.velocity == b.velocity);
+  EXPECT_TRUE(a.orientation.coeffs() == b.orientation.coeffs());
+  EXPECT_TRUE(a.angular_velocity == b.angular_velocity);
+  EXPECT_TRUE(a.velocity == FireflyDynamics::euler(s.velocity, whole.linear_acceleration, 0.01));
+}

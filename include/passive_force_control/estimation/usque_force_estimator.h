@@ -110,7 +110,9 @@ class UsqueForceEstimator {
 
   // Work space of one prediction, kept as members so that nothing lives on the heap and the
   // large fixed-size blocks do not sit on the stack.
-  Covariance sqrt_covariance_ = Covariance::Zero();  // lower Cholesky factor of (n + lambda) P
+  // Lower Cholesky factor of (n + lambda) P. Its upper triangle is never written and stays
+  // zero: predict() relies on it to share the mean sigma point's model pieces.
+  Covariance sqrt_covariance_ = Covariance::Zero();
   Eigen::Matrix<double, kErrorDim, kSigmaCount> sigma_errors_;
   Eigen::Matrix<double, kErrorDim, kSigmaCount> weighted_deviations_;
   std::array<Eigen::Quaterniond, kSigmaCount> sigma_orientations_;
