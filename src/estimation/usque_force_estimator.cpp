@@ -63,9 +63,10 @@ void solveRightCholesky(const Eigen::Matrix<double, N, N>& l, Eigen::Matrix<doub
   }
 }
 
-// Lower triangle (rows >= R0 of columns [C0, C1)) of W D' for W, D with kCols columns: each
-// output column is accumulated in registers over the sigma points (column axpys of fixed
-// length), where Eigen's lazy product walks W along its rows one scalar at a time.
+// Lower triangle (rows >= R0 of columns [C0, C1)) of W D' for W, D with kCols columns (the
+// sigma points; the measurement's dimensions): each output column is accumulated in registers
+// (column axpys of fixed length), where Eigen's lazy product walks W along its rows one scalar
+// at a time.
 template <int R0, int C0, int C1, int N, int kCols>
 void accumulateOuter(const Eigen::Matrix<double, N, kCols>& w,
                      const Eigen::Matrix<double, N, kCols>& d, Eigen::Matrix<double, N, N>* out) {
@@ -77,15 +78,6 @@ void accumulateOuter(const Eigen::Matrix<double, N, kCols>& w,
       for (int i = 0; i < N - R0; ++i) acc[i] += wc * dj[i];
     }
     for (int i = 0; i < N - R0; ++i) (*out)(R0 + i, c) = acc[i];
-  }
-}
-
-// covariance = (p + p') / 2 written from the lower triangle of p: exactly symmetric.
-template <int N>
-void symmetrize(const Eigen::Matrix<double, N, N>& p, Eigen::Matrix<double, N, N>* out) {
-  for (int j = 0; j < N; ++j) {
-    (*out)(j, j) = p(j, j);
-    for (int i = j + 1; i < N; ++i) (*out)(i, j) = (*out)(j, i) = 0.5 * (p(i, j) + p(j, i));
   }
 }
 
@@ -424,9 +416,15 @@ void UsqueForceEstimator::update(const OdometryMeasurement& m) {
   i_kh_p.noalias() -= gain.lazyProduct(covariance_.topRows<kMeasurementDim>());
   const Eigen::Matrix<double, kErrorDim, kMeasurementDim> a_left_minus_kr =
       i_kh_p.leftCols<kMeasurementDim>() - gain * measurement_variance_.asDiagonal();
-  Covariance p = i_kh_p;
-  p.noalias() -= a_left_minus_kr.lazyProduct(gain.transpose());
-  symmetrize<kErrorDim>(p, &covariance_);
+  // P+ is symmetric: only the lower triangle of (A_left - K R) K' is formed (columns 0-7
+  // whole, 8-15 from row 8), and P+ = A - that is written from the lower triangle by copy.
+  accumulateOuter<0, 0, kErrorDim / 2>(gain, a_left_minus_kr, &joseph_product_);
+  accumulateOuter<kErrorDim / 2, kErrorDim / 2, kErrorDim>(gain, a_left_minus_kr, &joseph_product_);
+  for (int j = 0; j < kErrorDim; ++j) {
+    for (int i = j; i < kErrorDim; ++i) {
+      covariance_(i, j) = covariance_(j, i) = i_kh_p(i, j) - joseph_product_(i, j);
+    }
+  }
 
   // Eq. 20.
   const ErrorVector correction = gain.lazyProduct(innovation);

@@ -116,6 +116,8 @@ class UsqueForceEstimator {
   Eigen::Matrix<double, kErrorDim, kSigmaCount> sigma_errors_;
   Eigen::Matrix<double, kErrorDim, kSigmaCount> weighted_deviations_;
   std::array<Eigen::Quaterniond, kSigmaCount> sigma_orientations_;
+  Covariance joseph_product_ =
+      Covariance::Zero();  // lower triangle of update()'s (A_left - K R) K'
 
   EstimatorCounters counters_;
 };
