@@ -63,13 +63,13 @@ void solveRightCholesky(const Eigen::Matrix<double, N, N>& l, Eigen::Matrix<doub
   }
 }
 
-// Lower triangle (rows >= R0 of columns [C0, C1)) of W D' for W, D with kCols columns (the
-// sigma points; the measurement's dimensions): each output column is accumulated in registers
-// (column axpys of fixed length), where Eigen's lazy product walks W along its rows one scalar
-// at a time.
-template <int R0, int C0, int C1, int N, int kCols>
-void accumulateOuter(const Eigen::Matrix<double, N, kCols>& w,
-                     const Eigen::Matrix<double, N, kCols>& d, Eigen::Matrix<double, N, N>* out) {
+// Rows >= R0 of columns [C0, C1) of W D' for W, D with kCols columns (the sigma points; the
+// measurement's dimensions): each output column is accumulated in registers (column axpys of
+// fixed length), where Eigen's lazy product walks W along its rows one scalar at a time. The
+// sum over j runs in ascending order whatever the block.
+template <int R0, int C0, int C1, int N, int kCols, typename WMatrix>
+void accumulateOuter(const WMatrix& w, const Eigen::Matrix<double, N, kCols>& d,
+                     Eigen::Matrix<double, N, N>* out) {
   for (int c = C0; c < C1; ++c) {
     double acc[N - R0] = {};
     for (int j = 0; j < kCols; ++j) {
@@ -78,6 +78,17 @@ void accumulateOuter(const Eigen::Matrix<double, N, kCols>& w,
       for (int i = 0; i < N - R0; ++i) acc[i] += wc * dj[i];
     }
     for (int i = 0; i < N - R0; ++i) (*out)(R0 + i, c) = acc[i];
+  }
+}
+
+// The lower triangle of W D' in blocks of 4 columns, each from its first diagonal row on.
+template <int B, int N, int kCols, typename WMatrix>
+void accumulateLowerOuter(const WMatrix& w, const Eigen::Matrix<double, N, kCols>& d,
+                          Eigen::Matrix<double, N, N>* out) {
+  static_assert(N % 4 == 0, "blocks of 4 columns");
+  if constexpr (B < N) {
+    accumulateOuter<B, B, B + 4>(w, d, out);
+    accumulateLowerOuter<B + 4>(w, d, out);
   }
 }
 
@@ -365,10 +376,8 @@ void UsqueForceEstimator::predict(double dt, const model::RotorVector& rotor_spe
   weighted_deviations_.col(0) = weight_cov_0_ * sigma_errors_.col(0);
   weighted_deviations_.rightCols<kSigmaCount - 1>() =
       weight_i_ * sigma_errors_.rightCols<kSigmaCount - 1>();
-  // P is symmetric: only its lower triangle is formed (columns 0-7 whole, 8-15 from row 8).
-  accumulateOuter<0, 0, kErrorDim / 2>(weighted_deviations_, sigma_errors_, &covariance_);
-  accumulateOuter<kErrorDim / 2, kErrorDim / 2, kErrorDim>(weighted_deviations_, sigma_errors_,
-                                                           &covariance_);
+  // P is symmetric: only its lower triangle is formed.
+  accumulateLowerOuter<0>(weighted_deviations_, sigma_errors_, &covariance_);
   covariance_.diagonal() += dt * process_noise_density_;  // Q_k = diag(q) dt
   for (int j = 0; j < kErrorDim; ++j) {
     for (int i = j + 1; i < kErrorDim; ++i) covariance_(j, i) = covariance_(i, j);
@@ -416,10 +425,9 @@ void UsqueForceEstimator::update(const OdometryMeasurement& m) {
   i_kh_p.noalias() -= gain.lazyProduct(covariance_.topRows<kMeasurementDim>());
   const Eigen::Matrix<double, kErrorDim, kMeasurementDim> a_left_minus_kr =
       i_kh_p.leftCols<kMeasurementDim>() - gain * measurement_variance_.asDiagonal();
-  // P+ is symmetric: only the lower triangle of (A_left - K R) K' is formed (columns 0-7
-  // whole, 8-15 from row 8), and P+ = A - that is written from the lower triangle by copy.
-  accumulateOuter<0, 0, kErrorDim / 2>(gain, a_left_minus_kr, &joseph_product_);
-  accumulateOuter<kErrorDim / 2, kErrorDim / 2, kErrorDim>(gain, a_left_minus_kr, &joseph_product_);
+  // P+ is symmetric: only the lower triangle of (A_left - K R) K' is formed, and P+ = A - that
+  // is written from the lower triangle by copy.
+  accumulateLowerOuter<0>(gain, a_left_minus_kr, &joseph_product_);
   for (int j = 0; j < kErrorDim; ++j) {
     for (int i = j; i < kErrorDim; ++i) {
       covariance_(i, j) = covariance_(j, i) = i_kh_p(i, j) - joseph_product_(i, j);
