@@ -421,8 +421,18 @@ void UsqueForceEstimator::update(const OdometryMeasurement& m) {
 
   // Eq. 19, Joseph form: P = (I - K H) P (I - K H)' + K R K', with H = [I_12 0] exploited:
   // A = (I - K H) P = P - K P_top, then A (I - K H)' + K R K' = A - (A_left - K R) K'.
-  Covariance i_kh_p = covariance_;
-  i_kh_p.noalias() -= gain.lazyProduct(covariance_.topRows<kMeasurementDim>());
+  // Of A only the left columns (all rows) and the lower triangle of the rest are used. P is
+  // symmetric, so (K P_top)(i, c) = sum_k P(c, k) K(i, k) with P(c, k) from P's left columns.
+  const Eigen::Map<const Eigen::Matrix<double, kErrorDim, kMeasurementDim>> p_left(
+      covariance_.data());
+  Covariance& i_kh_p = joseph_a_;
+  accumulateOuter<0, 0, kMeasurementDim>(p_left, gain, &i_kh_p);
+  accumulateOuter<kMeasurementDim, kMeasurementDim, kErrorDim>(p_left, gain, &i_kh_p);
+  for (int c = 0; c < kErrorDim; ++c) {
+    for (int i = c < kMeasurementDim ? 0 : kMeasurementDim; i < kErrorDim; ++i) {
+      i_kh_p(i, c) = covariance_(i, c) - i_kh_p(i, c);
+    }
+  }
   const Eigen::Matrix<double, kErrorDim, kMeasurementDim> a_left_minus_kr =
       i_kh_p.leftCols<kMeasurementDim>() - gain * measurement_variance_.asDiagonal();
   // P+ is symmetric: only the lower triangle of (A_left - K R) K' is formed, and P+ = A - that

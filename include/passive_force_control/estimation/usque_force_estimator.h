@@ -116,8 +116,10 @@ class UsqueForceEstimator {
   Eigen::Matrix<double, kErrorDim, kSigmaCount> sigma_errors_;
   Eigen::Matrix<double, kErrorDim, kSigmaCount> weighted_deviations_;
   std::array<Eigen::Quaterniond, kSigmaCount> sigma_orientations_;
-  Covariance joseph_product_ =
-      Covariance::Zero();  // lower triangle of update()'s (A_left - K R) K'
+  // update()'s Joseph form: A = (I - K H) P (the entries used) and the lower triangle of
+  // (A_left - K R) K'.
+  Covariance joseph_a_ = Covariance::Zero();
+  Covariance joseph_product_ = Covariance::Zero();
 
   EstimatorCounters counters_;
 };
