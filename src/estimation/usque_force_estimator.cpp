@@ -362,10 +362,15 @@ void UsqueForceEstimator::predict(double dt, const model::RotorVector& rotor_spe
   // Attitude errors relative to the propagated chi_0 (USQUE): e_j = MRP(q_0^-1 q_j).
   const Eigen::Quaterniond q_ref = sigma_orientations_[0];
   const Eigen::Quaterniond q_ref_inverse = q_ref.conjugate();
-  for (int j = 0; j < kSigmaCount; ++j) {
+  // The sigma points of columns c >= kForce carry chi_0's propagated orientation itself: one
+  // MRP, the same input for all of them.
+  const Eigen::Vector3d shared_error = mrpFromQuaternion(q_ref_inverse * q_ref, a);
+  sigma_errors_.col(0).segment<3>(kAttitude).setZero();
+  for (int j = 1; j < kSigmaCount; ++j) {
     sigma_errors_.col(j).segment<3>(kAttitude) =
-        j == 0 ? Eigen::Vector3d::Zero()
-               : mrpFromQuaternion(q_ref_inverse * sigma_orientations_[j], a);
+        (j - 1) % kErrorDim >= kForce
+            ? shared_error
+            : mrpFromQuaternion(q_ref_inverse * sigma_orientations_[j], a);
   }
 
   ErrorVector mean = weight_mean_0_ * sigma_errors_.col(0);
