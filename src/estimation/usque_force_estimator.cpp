@@ -25,16 +25,19 @@ void setBlocks(Vector& v, const StateBlockValues& b, bool squared, bool with_wre
   }
 }
 
-// Cholesky factor L (lower, A = L L') of a small fixed-size SPD matrix, left-looking by
+// Cholesky factor L (lower, L L' = scale A) of a small fixed-size SPD matrix, left-looking by
 // columns so that every inner loop is a contiguous column update. Eigen's LLT runs its blocked
 // path (dynamic-size TRSM and GEMM kernels) from 16 x 16 up, which cost more than the
 // arithmetic here. Returns false on a pivot that is not > 0 (as Eigen's LLT: not positive
-// definite); only the lower triangle of `l` is written.
+// definite); only the lower triangle of `l` is written, and only that of `a` read (scaled
+// there, not as a whole copy of `a`).
 template <int N>
-bool choleskyLower(const Eigen::Matrix<double, N, N>& a, Eigen::Matrix<double, N, N>* l) {
+bool choleskyLower(const Eigen::Matrix<double, N, N>& a, double scale,
+                   Eigen::Matrix<double, N, N>* l) {
   Eigen::Matrix<double, N, N>& m = *l;
   for (int j = 0; j < N; ++j) {
-    Eigen::Matrix<double, N, 1> v = a.col(j);
+    double v[N];
+    for (int i = j; i < N; ++i) v[i] = scale * a(i, j);
     for (int k = 0; k < j; ++k) {
       const double ljk = m(j, k);
       for (int i = j; i < N; ++i) v[i] -= m(i, k) * ljk;
@@ -281,10 +284,10 @@ void UsqueForceEstimator::predict(double dt, const model::RotorVector& rotor_spe
   // NaN off the pivots would pass the factorization: check finiteness first. Only the lower
   // triangle of sqrt_covariance_ is ever written; the upper one stays zero.
   if (!covariance_.allFinite() ||
-      !choleskyLower<kErrorDim>(sigma_scale_ * covariance_, &sqrt_covariance_)) {
+      !choleskyLower<kErrorDim>(covariance_, sigma_scale_, &sqrt_covariance_)) {
     ++counters_.cholesky_failures;
     covariance_ = initial_covariance_;
-    choleskyLower<kErrorDim>(sigma_scale_ * covariance_, &sqrt_covariance_);
+    choleskyLower<kErrorDim>(covariance_, sigma_scale_, &sqrt_covariance_);
   }
   const double decay = params_.force_model == ForceModel::kExponentialDecay
                            ? 1.0 - dt / params_.decay_time_constant  // eq. 13
@@ -414,7 +417,7 @@ void UsqueForceEstimator::update(const OdometryMeasurement& m) {
       covariance_.topLeftCorner<kMeasurementDim, kMeasurementDim>();
   s.diagonal() += measurement_variance_;
   Eigen::Matrix<double, kMeasurementDim, kMeasurementDim> s_sqrt;
-  if (!choleskyLower<kMeasurementDim>(s, &s_sqrt)) {
+  if (!choleskyLower<kMeasurementDim>(s, 1.0, &s_sqrt)) {
     ++counters_.innovation_failures;
     covariance_ = initial_covariance_;
     predicted_attitude_error_.setZero();
