@@ -25,16 +25,19 @@ void setBlocks(Vector& v, const StateBlockValues& b, bool squared, bool with_wre
   }
 }
 
-// Cholesky factor L (lower, A = L L') of a small fixed-size SPD matrix, left-looking by
+// Cholesky factor L (lower, L L' = scale A) of a small fixed-size SPD matrix, left-looking by
 // columns so that every inner loop is a contiguous column update. Eigen's LLT runs its blocked
 // path (dynamic-size TRSM and GEMM kernels) from 16 x 16 up, which cost more than the
 // arithmetic here. Returns false on a pivot that is not > 0 (as Eigen's LLT: not positive
-// definite); only the lower triangle of `l` is written.
+// definite); only the lower triangle of `l` is written, and only that of `a` read (scaled
+// there, not as a whole copy of `a`).
 template <int N>
-bool choleskyLower(const Eigen::Matrix<double, N, N>& a, Eigen::Matrix<double, N, N>* l) {
+bool choleskyLower(const Eigen::Matrix<double, N, N>& a, double scale,
+                   Eigen::Matrix<double, N, N>* l) {
   Eigen::Matrix<double, N, N>& m = *l;
   for (int j = 0; j < N; ++j) {
-    Eigen::Matrix<double, N, 1> v = a.col(j);
+    double v[N];
+    for (int i = j; i < N; ++i) v[i] = scale * a(i, j);
     for (int k = 0; k < j; ++k) {
       const double ljk = m(j, k);
       for (int i = j; i < N; ++i) v[i] -= m(i, k) * ljk;
@@ -63,12 +66,13 @@ void solveRightCholesky(const Eigen::Matrix<double, N, N>& l, Eigen::Matrix<doub
   }
 }
 
-// Lower triangle (rows >= R0 of columns [C0, C1)) of W D' for W, D with kCols columns: each
-// output column is accumulated in registers over the sigma points (column axpys of fixed
-// length), where Eigen's lazy product walks W along its rows one scalar at a time.
-template <int R0, int C0, int C1, int N, int kCols>
-void accumulateOuter(const Eigen::Matrix<double, N, kCols>& w,
-                     const Eigen::Matrix<double, N, kCols>& d, Eigen::Matrix<double, N, N>* out) {
+// Rows >= R0 of columns [C0, C1) of W D' for W, D with kCols columns (the sigma points; the
+// measurement's dimensions): each output column is accumulated in registers (column axpys of
+// fixed length), where Eigen's lazy product walks W along its rows one scalar at a time. The
+// sum over j runs in ascending order whatever the block.
+template <int R0, int C0, int C1, int N, int kCols, typename WMatrix>
+void accumulateOuter(const WMatrix& w, const Eigen::Matrix<double, N, kCols>& d,
+                     Eigen::Matrix<double, N, N>* out) {
   for (int c = C0; c < C1; ++c) {
     double acc[N - R0] = {};
     for (int j = 0; j < kCols; ++j) {
@@ -80,12 +84,14 @@ void accumulateOuter(const Eigen::Matrix<double, N, kCols>& w,
   }
 }
 
-// covariance = (p + p') / 2 written from the lower triangle of p: exactly symmetric.
-template <int N>
-void symmetrize(const Eigen::Matrix<double, N, N>& p, Eigen::Matrix<double, N, N>* out) {
-  for (int j = 0; j < N; ++j) {
-    (*out)(j, j) = p(j, j);
-    for (int i = j + 1; i < N; ++i) (*out)(i, j) = (*out)(j, i) = 0.5 * (p(i, j) + p(j, i));
+// The lower triangle of W D' in blocks of 4 columns, each from its first diagonal row on.
+template <int B, int N, int kCols, typename WMatrix>
+void accumulateLowerOuter(const WMatrix& w, const Eigen::Matrix<double, N, kCols>& d,
+                          Eigen::Matrix<double, N, N>* out) {
+  static_assert(N % 4 == 0, "blocks of 4 columns");
+  if constexpr (B < N) {
+    accumulateOuter<B, B, B + 4>(w, d, out);
+    accumulateLowerOuter<B + 4>(w, d, out);
   }
 }
 
@@ -283,11 +289,11 @@ void UsqueForceEstimator::predict(double dt, const model::RotorVector& rotor_spe
   // NaN off the pivots would pass the factorization: check finiteness first. Only the lower
   // triangle of sqrt_covariance_ is ever written; the upper one stays zero.
   if (!covariance_.allFinite() ||
-      !choleskyLower<kErrorDim>(sigma_scale_ * covariance_, &sqrt_covariance_)) {
+      !choleskyLower<kErrorDim>(covariance_, sigma_scale_, &sqrt_covariance_)) {
     ++counters_.cholesky_failures;
     covariance_ = initial_covariance_;
     following_impact_ = false;
-    choleskyLower<kErrorDim>(sigma_scale_ * covariance_, &sqrt_covariance_);
+    choleskyLower<kErrorDim>(covariance_, sigma_scale_, &sqrt_covariance_);
   }
   const double decay = params_.force_model == ForceModel::kExponentialDecay
                            ? 1.0 - dt / params_.decay_time_constant  // eq. 13
@@ -295,41 +301,85 @@ void UsqueForceEstimator::predict(double dt, const model::RotorVector& rotor_spe
   const double a = params_.mrp_a;
 
   // Sigma points of the error state around the mean (chi_0 = 0), mapped to full states and
-  // propagated through the process model of eq. 10.
+  // propagated through the process model of eq. 10. The rotor-speed terms are the same for all
+  // of them. Column c of the lower Cholesky factor perturbs only error-state rows >= c (its
+  // upper triangle stays zero), so chi_{c+1} and chi_{c+1+n} leave the states before block c
+  // at the mean's values, and the model's pieces that read only those states are chi_0's:
+  // rotorForceWorld reads q, v (c >= kAngularVelocity); rateTorques and the attitude step read
+  // q, omega (c >= kForce); the position step reads p, v (c >= kAttitude). The same values
+  // through the same operations: identical to propagating every piece again.
+  const model::RotorTerms rotor = dynamics_.rotorTerms(rotor_speeds);
+  const Eigen::Vector3d zero = Eigen::Vector3d::Zero();  // chi_0, added as to every chi_j
+  model::RigidBodyState mean_state;
+  mean_state.position = body_.position + zero;
+  mean_state.velocity = body_.velocity + zero;
+  mean_state.orientation = body_.orientation * quaternionFromMrp(zero, a);
+  mean_state.angular_velocity = body_.angular_velocity + zero;
+  model::ExternalWrench mean_wrench;
+  mean_wrench.force = wrench_.force + zero;
+  mean_wrench.yaw_torque = wrench_.yaw_torque + 0.0;
+  const Eigen::Vector3d mean_force_world = dynamics_.rotorForceWorld(mean_state, rotor);
+  const model::RateTorques mean_rate = dynamics_.rateTorques(mean_state.angular_velocity, rotor);
+  const model::RigidBodyState mean_next = dynamics_.step(mean_state, rotor, mean_wrench, dt);
+
   for (int j = 0; j < kSigmaCount; ++j) {
-    ErrorVector delta;
+    auto col = sigma_errors_.col(j);
     if (j == 0) {
-      delta.setZero();
-    } else if (j <= kErrorDim) {
-      delta = sqrt_covariance_.col(j - 1);
+      col.segment<3>(kPosition) = mean_next.position;
+      col.segment<3>(kVelocity) = mean_next.velocity;
+      col.segment<3>(kAngularVelocity) = mean_next.angular_velocity;
+      col.segment<3>(kForce) = decay * mean_wrench.force;
+      col[kTorque] = decay * mean_wrench.yaw_torque;
+      sigma_orientations_[0] = mean_next.orientation;
+      continue;
+    }
+    const int c = (j - 1) % kErrorDim;  // the Cholesky column of chi_j
+    ErrorVector delta;
+    if (j <= kErrorDim) {
+      delta = sqrt_covariance_.col(c);
     } else {
-      delta = -sqrt_covariance_.col(j - 1 - kErrorDim);
+      delta = -sqrt_covariance_.col(c);
     }
     model::RigidBodyState s;
     s.position = body_.position + delta.segment<3>(kPosition);
     s.velocity = body_.velocity + delta.segment<3>(kVelocity);
-    s.orientation = body_.orientation * quaternionFromMrp(delta.segment<3>(kAttitude), a);
+    s.orientation = c >= kAngularVelocity
+                        ? mean_state.orientation
+                        : body_.orientation * quaternionFromMrp(delta.segment<3>(kAttitude), a);
     s.angular_velocity = body_.angular_velocity + delta.segment<3>(kAngularVelocity);
     model::ExternalWrench w;
     w.force = wrench_.force + delta.segment<3>(kForce);
     w.yaw_torque = wrench_.yaw_torque + delta[kTorque];
 
-    const model::RigidBodyState next = dynamics_.step(s, rotor_speeds, w, dt);
-    auto col = sigma_errors_.col(j);
-    col.segment<3>(kPosition) = next.position;
-    col.segment<3>(kVelocity) = next.velocity;
-    col.segment<3>(kAngularVelocity) = next.angular_velocity;
+    // FireflyDynamics::step from its pieces, shared ones taken from chi_0.
+    const model::StateDerivative d = dynamics_.derivative(
+        rotor, c >= kAngularVelocity ? mean_force_world : dynamics_.rotorForceWorld(s, rotor),
+        c >= kForce ? mean_rate : dynamics_.rateTorques(s.angular_velocity, rotor), w);
+    col.segment<3>(kPosition) = c >= kAttitude
+                                    ? mean_next.position
+                                    : model::FireflyDynamics::euler(s.position, s.velocity, dt);
+    col.segment<3>(kVelocity) =
+        model::FireflyDynamics::euler(s.velocity, d.linear_acceleration, dt);
+    col.segment<3>(kAngularVelocity) =
+        model::FireflyDynamics::euler(s.angular_velocity, d.angular_acceleration, dt);
     col.segment<3>(kForce) = decay * w.force;
     col[kTorque] = decay * w.yaw_torque;
-    sigma_orientations_[j] = next.orientation;
+    sigma_orientations_[j] = c >= kForce
+                                 ? mean_next.orientation
+                                 : model::integrateBodyRate(s.orientation, s.angular_velocity, dt);
   }
   // Attitude errors relative to the propagated chi_0 (USQUE): e_j = MRP(q_0^-1 q_j).
   const Eigen::Quaterniond q_ref = sigma_orientations_[0];
   const Eigen::Quaterniond q_ref_inverse = q_ref.conjugate();
-  for (int j = 0; j < kSigmaCount; ++j) {
+  // The sigma points of columns c >= kForce carry chi_0's propagated orientation itself: one
+  // MRP, the same input for all of them.
+  const Eigen::Vector3d shared_error = mrpFromQuaternion(q_ref_inverse * q_ref, a);
+  sigma_errors_.col(0).segment<3>(kAttitude).setZero();
+  for (int j = 1; j < kSigmaCount; ++j) {
     sigma_errors_.col(j).segment<3>(kAttitude) =
-        j == 0 ? Eigen::Vector3d::Zero()
-               : mrpFromQuaternion(q_ref_inverse * sigma_orientations_[j], a);
+        (j - 1) % kErrorDim >= kForce
+            ? shared_error
+            : mrpFromQuaternion(q_ref_inverse * sigma_orientations_[j], a);
   }
 
   ErrorVector mean = weight_mean_0_ * sigma_errors_.col(0);
@@ -340,10 +390,8 @@ void UsqueForceEstimator::predict(double dt, const model::RotorVector& rotor_spe
   weighted_deviations_.col(0) = weight_cov_0_ * sigma_errors_.col(0);
   weighted_deviations_.rightCols<kSigmaCount - 1>() =
       weight_i_ * sigma_errors_.rightCols<kSigmaCount - 1>();
-  // P is symmetric: only its lower triangle is formed (columns 0-7 whole, 8-15 from row 8).
-  accumulateOuter<0, 0, kErrorDim / 2>(weighted_deviations_, sigma_errors_, &covariance_);
-  accumulateOuter<kErrorDim / 2, kErrorDim / 2, kErrorDim>(weighted_deviations_, sigma_errors_,
-                                                           &covariance_);
+  // P is symmetric: only its lower triangle is formed.
+  accumulateLowerOuter<0>(weighted_deviations_, sigma_errors_, &covariance_);
   covariance_.diagonal() += dt * process_noise_density_;  // Q_k = diag(q) dt
   for (int j = 0; j < kErrorDim; ++j) {
     for (int i = j + 1; i < kErrorDim; ++i) covariance_(j, i) = covariance_(i, j);
@@ -406,7 +454,7 @@ void UsqueForceEstimator::update(const OdometryMeasurement& m, double dt) {
     }
   }
   Eigen::Matrix<double, kMeasurementDim, kMeasurementDim> s_sqrt;
-  if (!choleskyLower<kMeasurementDim>(s, &s_sqrt)) {
+  if (!choleskyLower<kMeasurementDim>(s, 1.0, &s_sqrt)) {
     ++counters_.innovation_failures;
     covariance_ = initial_covariance_;
     following_impact_ = false;
@@ -419,13 +467,28 @@ void UsqueForceEstimator::update(const OdometryMeasurement& m, double dt) {
 
   // Eq. 19, Joseph form: P = (I - K H) P (I - K H)' + K R K', with H = [I_12 0] exploited:
   // A = (I - K H) P = P - K P_top, then A (I - K H)' + K R K' = A - (A_left - K R) K'.
-  Covariance i_kh_p = covariance_;
-  i_kh_p.noalias() -= gain.lazyProduct(covariance_.topRows<kMeasurementDim>());
+  // Of A only the left columns (all rows) and the lower triangle of the rest are used. P is
+  // symmetric, so (K P_top)(i, c) = sum_k P(c, k) K(i, k) with P(c, k) from P's left columns.
+  const Eigen::Map<const Eigen::Matrix<double, kErrorDim, kMeasurementDim>> p_left(
+      covariance_.data());
+  Covariance& i_kh_p = joseph_a_;
+  accumulateOuter<0, 0, kMeasurementDim>(p_left, gain, &i_kh_p);
+  accumulateOuter<kMeasurementDim, kMeasurementDim, kErrorDim>(p_left, gain, &i_kh_p);
+  for (int c = 0; c < kErrorDim; ++c) {
+    for (int i = c < kMeasurementDim ? 0 : kMeasurementDim; i < kErrorDim; ++i) {
+      i_kh_p(i, c) = covariance_(i, c) - i_kh_p(i, c);
+    }
+  }
   const Eigen::Matrix<double, kErrorDim, kMeasurementDim> a_left_minus_kr =
       i_kh_p.leftCols<kMeasurementDim>() - gain * measurement_variance_.asDiagonal();
-  Covariance p = i_kh_p;
-  p.noalias() -= a_left_minus_kr.lazyProduct(gain.transpose());
-  symmetrize<kErrorDim>(p, &covariance_);
+  // P+ is symmetric: only the lower triangle of (A_left - K R) K' is formed, and P+ = A - that
+  // is written from the lower triangle by copy.
+  accumulateLowerOuter<0>(gain, a_left_minus_kr, &joseph_product_);
+  for (int j = 0; j < kErrorDim; ++j) {
+    for (int i = j; i < kErrorDim; ++i) {
+      covariance_(i, j) = covariance_(j, i) = i_kh_p(i, j) - joseph_product_(i, j);
+    }
+  }
   if (following_impact_ && covariance_.diagonal().segment<3>(kForce).maxCoeff() <=
                                params_.valid_force_std * params_.valid_force_std) {
     following_impact_ = false;  // converged again: the ordinary bound applies
