@@ -78,6 +78,20 @@ class WorldBridgeFlight {
                                      &WorldBridgeFlight::onBridgeClock, this, hints);
   }
 
+  /// The spinner's threads may be inside a callback when the test ends: shut the subscriptions
+  /// down first (roscpp waits for a running callback of each), and only then are the mutex and
+  /// the data members destroyed. Without this a late callback locked a destroyed mutex
+  /// (boost::lock_error or SIGSEGV at teardown, once in a few runs).
+  ~WorldBridgeFlight() {
+    for (ros::Subscriber* sub : {&odom_sub_, &rotor_sub_, &truth_sub_, &wrench_sub_, &clock_sub_,
+                                 &sensor_sub_, &bridge_clock_sub_}) {
+      sub->shutdown();
+    }
+    command_pub_.shutdown();
+  }
+  WorldBridgeFlight(const WorldBridgeFlight&) = delete;
+  WorldBridgeFlight& operator=(const WorldBridgeFlight&) = delete;
+
   /// The world waits (lockstep) for the first answer: hold it back until every subscription
   /// of this test is connected, so that no early message is missed.
   bool connected() const {

@@ -21,6 +21,13 @@ const double kHoverSpeed = std::sqrt((1.5 + 6 * 0.005) * 9.81 / (6 * 8.54858e-6)
 
 class ChainLockstepTest : public ::testing::Test {
  protected:
+  // The spinner's threads run callbacks that lock mutex_: stop them (join) and end the
+  // subscriptions before the members are destroyed (mutex_ is destroyed before spinner_).
+  void TearDown() override {
+    spinner_.stop();
+    for (ros::Subscriber* sub : {&cmd_sub_, &ref_sub_, &diag_sub_}) sub->shutdown();
+  }
+
   void SetUp() override {
     odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odometry", 10);
     rotor_pub_ = nh_.advertise<passive_force_control::RotorSpeeds>("rotor_speeds", 10);

@@ -22,6 +22,13 @@ constexpr double kHoverThrust = 1.53 * 9.81;
 
 class LinearMpcNodeletTest : public ::testing::Test {
  protected:
+  // The spinner's threads run callbacks that lock mutex_: stop them (join) and end the
+  // subscriptions before the members are destroyed (mutex_ is destroyed before spinner_).
+  void TearDown() override {
+    spinner_.stop();
+    for (ros::Subscriber* sub : {&cmd_sub_, &path_sub_, &diag_sub_}) sub->shutdown();
+  }
+
   void SetUp() override {
     odom_pub_ = nh_.advertise<nav_msgs::Odometry>("odometry", 10);
     ref_pub_ = nh_.advertise<geometry_msgs::PoseStamped>("reference", 10);
