@@ -235,6 +235,33 @@ def launch_command(a, out_dir, master_port, lcm_url):
     return runner.roslaunch_command(a.build, master_port, "sim_%s.launch" % a.scenario, args)
 
 
+def load_average():
+    """The 1-minute load average (/proc/loadavg), NaN if unreadable."""
+    try:
+        with open("/proc/loadavg") as f:
+            return float(f.read().split()[0])
+    except (OSError, ValueError, IndexError):
+        return float("nan")
+
+
+def log_problems(path):
+    """Lines of the launch's log that report an error: {"error": [ROS ERROR lines], "fatal": [...],
+    "died": [a process died]}, counted by the caller. A missing log is no lines."""
+    found = {"error": 0, "fatal": 0, "died": 0}
+    try:
+        with open(path, errors="replace") as f:
+            for line in f:
+                if "[ERROR]" in line:
+                    found["error"] += 1
+                if "[FATAL]" in line:
+                    found["fatal"] += 1
+                if "has died" in line:
+                    found["died"] += 1
+    except OSError:
+        pass
+    return found
+
+
 def recorder_queue(values):
     """(queued, high water) from a recorder's diagnostic key/values (docs/recorder.md), or None
     when it has none or they are not non-negative integers (diagnostics are untrusted input)."""
@@ -299,7 +326,7 @@ def run_inside(a):
     log = open(os.path.join(out_dir, "log.txt"), "wb")
     proc = subprocess.Popen(cmd, stdout=log, stderr=subprocess.STDOUT, env=os.environ.copy(),
                             stdin=subprocess.DEVNULL, start_new_session=True)
-    samples, queues, ended_early = [], [], False
+    samples, queues, loads, ended_early = [], [], [], False
     wall0 = time.monotonic()
     try:
         if not wait_for_master(master_port):
@@ -322,6 +349,7 @@ def run_inside(a):
                     samples.append((t,) + u)
             for name, (queued, high) in clock.queues.items():
                 queues.append((t, name, queued, high))
+            loads.append(load_average())
             if time.monotonic() - last_print > 60.0:
                 last_print = time.monotonic()
                 rtf = t / max(time.monotonic() - wall0, 1e-9)
@@ -347,6 +375,9 @@ def run_inside(a):
               "sim_reached_s": sim_reached, "wall_s": time.monotonic() - wall0,
               "warmup_s": a.warmup, "processes": report, "recorder_queues": queue_report,
               "malformed_recorder_diagnostics": clock.malformed,
+              "load_average": {"min": min(loads, default=float("nan")),
+                               "max": max(loads, default=float("nan"))},
+              "log_lines": log_problems(os.path.join(out_dir, "log.txt")),
               "problems": problems, "flat": not problems,
               "bounds": {"rss_mb_per_hour": a.max_rss_mb_per_hour,
                          "fds_per_hour": a.max_fds_per_hour}}
@@ -356,8 +387,11 @@ def run_inside(a):
         w = csv.writer(f)
         w.writerow(["sim_s", "process", "rss_kb", "fds", "threads"])
         w.writerows(samples)
-    print("soak: %s, %.0f s of sim time in %.0f s wall" % (a.scenario, sim_reached,
-                                                         result["wall_s"]))
+    print("soak: %s, %.0f s of sim time in %.0f s wall, load average %.1f-%.1f" % (
+        a.scenario, sim_reached, result["wall_s"], result["load_average"]["min"],
+        result["load_average"]["max"]))
+    print("soak: log lines: %(error)d ERROR, %(fatal)d FATAL, %(died)d 'has died'"
+          % result["log_lines"])
     print("%-28s %8s %8s %10s %6s %6s %8s" % ("process", "RSS MB", "max", "MB/h", "fds",
                                               "fds/h", "threads"))
     for name, e in report.items():

@@ -95,6 +95,22 @@ class SoakTest(unittest.TestCase):
         # The master ends each pair of legs where it started them.
         self.assertAlmostEqual(schedule.profiles["firefly1"].end_time, schedule.end)
 
+    def test_log_problems_counts_error_fatal_and_died_lines(self):
+        import tempfile
+        with tempfile.NamedTemporaryFile("w", suffix=".txt", delete=False) as f:
+            f.write("\x1b[0m[ INFO] [1.0]: fine\n"
+                    "\x1b[31m[ERROR] [2.0]: bad\n"
+                    "\x1b[31m[FATAL] [3.0]: MujocoWorld STOPPED\n"
+                    "REQUIRED process [world_manager-2] has died!\n"
+                    "[ WARN] [4.0]: not an error\n")
+        try:
+            self.assertEqual(soak.log_problems(f.name), {"error": 1, "fatal": 1, "died": 1})
+        finally:
+            os.remove(f.name)
+        self.assertEqual(soak.log_problems("/nonexistent/log.txt"),
+                         {"error": 0, "fatal": 0, "died": 0})
+        self.assertTrue(soak.load_average() >= 0.0)
+
     def test_bad_arguments_are_refused(self):
         for argv in (["--sim-seconds", "0"], ["--sim-seconds", "nan"], ["--period", "-1"],
                      ["--warmup", "4000"], ["seed=3"],
