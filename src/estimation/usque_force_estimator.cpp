@@ -275,7 +275,9 @@ void UsqueForceEstimator::initialize(const OdometryMeasurement& m) {
 }
 
 void UsqueForceEstimator::inflateWrenchCovariance() {
-  // Adding a non-negative diagonal keeps P positive definite.
+  // Adding a non-negative diagonal keeps P positive definite. The inflated covariance is no
+  // longer an impact's: the ordinary validity bound applies again.
+  following_impact_ = false;
   const double f2 = params_.stale_force_std * params_.stale_force_std;
   const double t2 = params_.stale_torque_std * params_.stale_torque_std;
   for (int i = kForce; i < kForce + 3; ++i) {

@@ -5,6 +5,8 @@
 #include <gtest/gtest.h>
 
 #include <Eigen/Eigenvalues>
+#include <algorithm>
+#include <cmath>
 #include <cstdio>
 #include <string>
 
@@ -176,6 +178,46 @@ TEST(Impact, AHorizontalPushIsFollowedWithinThreeSamplesWithTheGateAndNotWithout
     EXPECT_GE(slow, 0.05);
     EXPECT_EQ(without, 0u);
   }
+}
+
+// Rotor speeds that go stale right after an impact inflate the wrench covariance; once they
+// are back, the estimate is converging again and must not be reported valid on the impact's
+// relaxed bound while its std is above valid_force_std.
+TEST(Impact, StaleRotorSpeedsAfterAnImpactStillMakeTheEstimateInvalid) {
+  const model::FireflyParameters v = vehicle();
+  const ForceEstimatorParameters p = tuning(ForceModel::kRandomWalk);
+  UsqueForceEstimator estimator(v, p);
+  model::ExternalWrench push;
+  push.force = Eigen::Vector3d(20.0, 0.0, 0.0);
+  // The window ends before 3.3 s: the end of the push is a second impact.
+  test::SyntheticFlight flight(v, Trajectory::kHover, test::stepProfile({{3.0, 3.3, push}}), 13);
+  bool valid_after_impact = false, stale_seen = false, converging_seen = false;
+  double worst_valid_std = 0.0;
+  const int frames = static_cast<int>(std::lround(3.29 / test::SyntheticFlight::kSamplePeriod));
+  for (int k = 0; k < frames; ++k) {
+    const test::FlightFrame f = flight.next();
+    if (!(f.time > 2.99 && f.time < 3.15)) estimator.addRotorSpeeds(f.time, f.rotor_speeds);
+    estimator.addOdometry(f.odometry);
+    const estimation::EstimateValidity validity = estimator.validity();
+    const double force_std = std::sqrt(
+        estimator.covariance().diagonal().segment<3>(UsqueForceEstimator::kForce).maxCoeff());
+    if (f.time > 3.0 && f.time < 3.04 && estimator.counters().impacts > 0 &&
+        validity == estimation::EstimateValidity::kValid) {
+      valid_after_impact = true;
+    }
+    stale_seen |= validity == estimation::EstimateValidity::kStaleRotorSpeeds;
+    if (f.time > 3.15) {
+      converging_seen |= validity == estimation::EstimateValidity::kConverging;
+      if (validity == estimation::EstimateValidity::kValid) {
+        worst_valid_std = std::max(worst_valid_std, force_std);
+      }
+    }
+  }
+  EXPECT_GE(estimator.counters().impacts, 1u);
+  EXPECT_TRUE(valid_after_impact);
+  EXPECT_TRUE(stale_seen);
+  EXPECT_TRUE(converging_seen);
+  EXPECT_LE(worst_valid_std, p.valid_force_std);
 }
 
 INSTANTIATE_TEST_SUITE_P(
