@@ -11,7 +11,7 @@ endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(catkin REQUIRED COMPONENTS
-  diagnostic_msgs diagnostic_updater geometry_msgs message_generation nav_msgs nodelet pluginlib
+  bondcpp diagnostic_msgs diagnostic_updater geometry_msgs message_generation nav_msgs nodelet pluginlib
   roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2 tf2_eigen tf2_geometry_msgs tf2_ros
   trajectory_msgs visualization_msgs)
 find_package(Eigen3 REQUIRED)
@@ -26,7 +26,7 @@ generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES pfc_model
-  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs nodelet
+  CATKIN_DEPENDS bondcpp diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs nodelet
                  pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2 tf2_eigen
                  tf2_geometry_msgs tf2_ros trajectory_msgs visualization_msgs
   DEPENDS EIGEN3)
@@ -113,6 +113,11 @@ pfc_add_gtest(test_nodelet_support
           test/nodelet_support/test_trajectory_conversion.cpp
   LIBRARIES pfc_nodelet_support)
 
+# The nodelet loader that also notices a restarted manager (launch/include/*.launch.xml).
+add_executable(pfc_nodelet_loader src/nodelets/nodelet_loader_main.cpp)
+target_link_libraries(pfc_nodelet_loader ${catkin_LIBRARIES})
+install(TARGETS pfc_nodelet_loader RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+
 # --- components, one file each (estimation, world, controllers) ------------------------------
 # PFC_COMPONENTS selects which to build (all by default); each is cmake/<name>.cmake.
 #catkin_lint: ignore_once global_var_collision
@@ -130,6 +135,16 @@ include(${PROJECT_SOURCE_DIR}/cmake/visualization.cmake)
 # Onboard-stack benchmark, probe nodelet and replay tool: after the components,
 # whose targets it uses.
 include(${PROJECT_SOURCE_DIR}/cmake/perf.cmake)
+
+# The loader follows a restarted manager: a rostest with a respawning manager (needs the markers
+# nodelet of visualization.cmake).
+if(TARGET pfc_vehicle_markers_nodelet)
+  pfc_add_rostest_gtest(test_loader_restart test/nodelet_loader/nodelet_loader_restart.test
+    SOURCES test/nodelet_loader/test_loader_restart_node.cpp)
+  if(TARGET test_loader_restart)
+    add_dependencies(test_loader_restart pfc_nodelet_loader pfc_vehicle_markers_nodelet)
+  endif()
+endif()
 
 # --- install ----------------------------------------------------------------------------------
 install(TARGETS pfc_model pfc_nodelet_support

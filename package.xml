@@ -22,6 +22,7 @@
   <exec_depend>rviz</exec_depend>
 
   <depend>roscpp</depend>
+  <depend>bondcpp</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>std_msgs</depend>

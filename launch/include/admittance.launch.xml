@@ -10,8 +10,8 @@
   <arg name="admittance_config" default="$(find passive_force_control)/config/admittance.yaml $(find passive_force_control)/config/admittance/slave.yaml" doc="base + role overlay (space-separated)"/>
   <arg name="chain_lockstep" default="false" doc="one reference per force_estimator_status step (stamp = its stamp)"/>
   <arg name="wait_for_desired" default="false" doc="with chain_lockstep: no reference (the world waits) before the first desired pose/trajectory"/>
-  <node pkg="nodelet" type="nodelet" name="admittance_controller"
-        args="load passive_force_control/AdmittanceController $(arg manager)" output="screen"
+  <node pkg="passive_force_control" type="pfc_nodelet_loader" name="admittance_controller"
+        args="passive_force_control/AdmittanceController $(arg manager)" output="screen"
         respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <param name="config_files" value="$(arg admittance_config)"/>
     <param name="mav_name" value="$(arg mav_name)"/>

@@ -18,7 +18,7 @@
   <arg name="name" default="flight_recorder"/>
   <arg name="required" default="false"/>
 
-  <node pkg="nodelet" type="nodelet" name="$(arg name)" args="load passive_force_control/FlightRecorder $(arg manager)"
+  <node pkg="passive_force_control" type="pfc_nodelet_loader" name="$(arg name)" args="passive_force_control/FlightRecorder $(arg manager)"
         output="screen" required="$(arg required)"
         respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <param name="config_files" value="$(arg config_files)"/>

@@ -11,8 +11,8 @@
   <arg name="estimator_config" default="$(find passive_force_control)/config/force_estimator.yaml $(find passive_force_control)/config/estimator/vi.yaml" doc="base + sensor overlay (space-separated)"/>
   <arg name="publish_debug_addresses" default="false" doc="publish ~debug/external_wrench_address (zero-copy test)"/>
   <arg name="offset_calibration" default="false" doc="the estimator removes its hover offset itself (offset_calibration, for a vehicle without the admittance FSM)"/>
-  <node pkg="nodelet" type="nodelet" name="force_estimator"
-        args="load passive_force_control/ForceEstimator $(arg manager)" output="screen"
+  <node pkg="passive_force_control" type="pfc_nodelet_loader" name="force_estimator"
+        args="passive_force_control/ForceEstimator $(arg manager)" output="screen"
         respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <param name="config_files" value="$(arg estimator_config)"/>
     <param name="vehicle_config" value="$(arg vehicle_config)"/>

@@ -13,8 +13,8 @@
   <arg name="clock_topic" default="/clock"/>
   <arg name="allow_network" default="false" doc="accept an LCM URL that leaves the host (ttl >= 1: world and vehicle on different machines, docs/security.md)"/>
 
-  <node pkg="nodelet" type="nodelet" name="hardware_bridge"
-        args="load passive_force_control/HardwareBridge $(arg manager)" output="screen" required="$(eval not respawn)"
+  <node pkg="passive_force_control" type="pfc_nodelet_loader" name="hardware_bridge"
+        args="passive_force_control/HardwareBridge $(arg manager)" output="screen" required="$(eval not respawn)"
         respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <param name="mav_name" value="$(arg mav_name)"/>
     <param name="lcm_url" value="$(arg lcm_url)"/>

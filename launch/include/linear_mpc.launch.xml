@@ -13,8 +13,8 @@
   <arg name="wait_for_reference" default="false" doc="the command for odometry k waits for the reference stamped k"/>
   <arg name="wait_for_first_reference" default="false"/>
   <arg name="reference_timeout" default="0.5"/>
-  <node pkg="nodelet" type="nodelet" name="linear_mpc"
-        args="load passive_force_control/LinearMpc $(arg manager)" output="screen"
+  <node pkg="passive_force_control" type="pfc_nodelet_loader" name="linear_mpc"
+        args="passive_force_control/LinearMpc $(arg manager)" output="screen"
         respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <param name="config_files" value="$(arg mpc_config)"/>
     <param if="$(eval admittance_config != '')" name="admittance_config_files" value="$(arg admittance_config)"/>

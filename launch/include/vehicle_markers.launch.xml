@@ -9,8 +9,8 @@
   <arg name="mav_name"/>
   <arg name="force_scale" default="" doc="m of arrow per N; empty: /pfc_rviz/force_scale, else 0.1"/>
   <arg name="show_covariance" default="" doc="true: ellipsoid of the force covariance at the arrow tip; empty: /pfc_rviz/show_covariance, else false"/>
-  <node pkg="nodelet" type="nodelet" name="vehicle_markers"
-        args="load passive_force_control/VehicleMarkers $(arg manager)" output="screen"
+  <node pkg="passive_force_control" type="pfc_nodelet_loader" name="vehicle_markers"
+        args="passive_force_control/VehicleMarkers $(arg manager)" output="screen"
         respawn="$(arg respawn)" respawn_delay="$(arg respawn_delay)">
     <param name="mav_name" value="$(arg mav_name)"/>
     <param if="$(eval force_scale != '')" name="force_scale" type="double" value="$(arg force_scale)"/>
