@@ -223,10 +223,8 @@ class Driver:
         m["fault_odometry_max_gap_s"] = pbag.max_gap(t_e, start, end) if end > start else 0.0
         m["fault_true_force_max_N"] = float(np.max(np.linalg.norm(
             a["w"][(t >= start) & (t <= max(end, start + 0.01))], axis=1)))
-        t0 = self.takeoff_start
-        m["log_truth_max_gap_s"] = pbag.max_gap(t, t0, t[-1])
-        m["log_odometry_max_gap_outside_fault_s"] = max(
-            pbag.max_gap(t_e, t0, start), pbag.max_gap(t_e, end + 0.02, t_e[-1]))
+        m.update(fault_outcome.log_completeness([t], [t_e], self.takeoff_start, t[-1],
+                                                (start, end)))
         restarts = restart.restart_faults(self.faults, self.mav)
         if restarts:
             # The restarted stack's first odometry stamp

@@ -92,6 +92,7 @@ def analyse(cfg, schedule, bag_path, out_dir, k_z, faults=(), recovery_window=4.
     ex = {"/ground_truth/payload/pose": payload.pose_row,
           "/ground_truth/wire_tensions": lambda m: list(m.data)}
     for n in names:
+        ex["/%s/odometry" % n] = lambda m: []  # the estimate in the vehicle's log: its stamps
         ex[topics[n].odometry] = lambda m: bagtools.position_xyz(m) + [
             payload.tilt_from_quaternion(m.pose.pose.orientation)]
         ex[topics[n].reference] = bagtools.position_xyz
@@ -177,6 +178,13 @@ def analyse(cfg, schedule, bag_path, out_dir, k_z, faults=(), recovery_window=4.
     metrics["duration_s"] = float(schedule.end - schedule.t0)
     metrics.update(transport_outcome(faults, recovery_window, schedule, t_grid, truth, desired,
                                      P, (t_ten, ten)))
+    window = fault_outcome.fault_window(faults, schedule.end)
+    if window is not None:
+        # Nothing lost: the world's truth of every vehicle and the payload throughout, each
+        # vehicle's odometry in its own log outside the fault's window.
+        metrics.update(fault_outcome.log_completeness(
+            [data[topics[n].odometry][0] for n in names] + [data["/ground_truth/payload/pose"][0]],
+            [data["/%s/odometry" % n][0] for n in names], schedule.t0, schedule.end, window))
 
     # Time series.
     cols = {"t": t_grid - schedule.t0,

@@ -9,6 +9,8 @@ import rosbag
 import rosnode
 import rospy
 
+from . import fault_outcome
+
 
 def recorder_params(name, out_dir):
     """(node, bag path) of the scenario's recorder (launch/include/recorder.launch.xml): the
@@ -285,10 +287,4 @@ def largest_gap(times, t0, t1):
     return max(max_gap(t, t0, t1) for t in times)
 
 
-def max_gap(t, t0, t1):
-    """Largest spacing of the samples t within [t0, t1], the window's ends included (a recorder
-    that dropped or connected late shows here)."""
-    t = np.asarray(t, dtype=float)
-    inside = t[(t >= t0) & (t <= t1)]
-    edges = np.concatenate(([t0], inside, [t1]))
-    return float(np.max(np.diff(edges)))
+max_gap = fault_outcome.max_gap  # one definition, ROS-free (fault_outcome)

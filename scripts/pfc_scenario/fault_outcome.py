@@ -181,3 +181,34 @@ def outcome(window, eval_end, vehicles, payload=None, tensions=None):
         "max_deviation_m": max_dev,
         "recovery_time_s": (max(recovered_at) - end) if recovered else float("nan"),
     }
+
+
+def max_gap(t, t0, t1):
+    """Largest spacing of the samples t within [t0, t1], the window's ends included."""
+    t = np.asarray(t, dtype=float)
+    inside = t[(t >= t0) & (t <= t1)]
+    edges = np.concatenate(([t0], inside, [t1]))
+    return float(np.max(np.diff(edges)))
+
+
+def log_completeness(truth_times, odometry_times, t0, t_end, window):
+    """"Nothing lost" (docs/faults.md) from the flight logs' sample times: the longest silence
+    of any ground-truth stream (the world's log) over [t0, t_end], and of any vehicle's
+    odometry (its own log) outside the fault's window (start, end), where a dropout or lost
+    states leave their gap by design. truth_times, odometry_times: lists of stamp arrays (one
+    per vehicle). With a window (None: the whole run) the odometry is judged over [t0, start]
+    and [end + 0.02, t_end]: the first step after the window may still be the estimate's
+    latency away. A log that stops (before or after the fault) shows as a gap up to t_end."""
+    out = {"log_truth_max_gap_s": max(max_gap(t, t0, t_end) for t in truth_times)}
+    gaps = []
+    for t in odometry_times:
+        t = np.asarray(t, dtype=float)
+        if window is None:
+            gaps.append(max_gap(t, t0, t_end))
+            continue
+        start, end = window
+        gaps.append(max(max_gap(t, t0, start),
+                        max_gap(t, end + 0.02, t_end) if t_end > end + 0.02 else 0.0))
+    out["log_odometry_max_gap_outside_fault_s"] = max(gaps)
+    return out
+

@@ -139,14 +139,15 @@ def fault_matrix_markdown(results, plan):
     (seeds listed apart), the outcome metrics of each run; a run that did not end is named."""
     grid = plan["grid"]
     lines = ["| case | scenario | seed | recovered | crashed | payload dropped | max deviation [m] "
-             "| recovery [s] | note |", "|---|---|---:|---|---|---|---:|---:|---|"]
+             "| recovery [s] | largest log gap [ms]: truth / odometry outside the fault | note |",
+             "|---|---|---:|---|---|---|---:|---:|---:|---|"]
     by_key = {(r.get("case"), r["scenario"], r["seed"]): r for r in results}
     for case in grid.get("cases") or {}:
         for scen in gridlib_case_scenarios(grid, case):
             for seed in grid["seeds"]:
                 r = by_key.get((case, scen, seed))
                 if r is None:
-                    lines.append("| %s | %s | %s | | | | | | not run |" % (case, scen, seed))
+                    lines.append("| %s | %s | %s | | | | | | | not run |" % (case, scen, seed))
                     continue
                 m = r["metrics"]
 
@@ -157,13 +158,19 @@ def fault_matrix_markdown(results, plan):
                 def num(name):
                     v = m.get(name)
                     return "%.3f" % v if _numeric(v) else ""
+                def ms(name):
+                    v = m.get(name)
+                    return "%.0f" % (1000.0 * v) if _numeric(v) else "?"
+                gaps = ("" if not _numeric(m.get("recovered")) else
+                        "%s / %s" % (ms("log_truth_max_gap_s"),
+                                     ms("log_odometry_max_gap_outside_fault_s")))
                 note = "" if r["status"] == "ok" else "%s: %s" % (r["status"], r["note"])
                 if r["status"] == "ok" and not _numeric(m.get("recovered")):
                     note = "no fault: no outcome"
-                lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
+                lines.append("| %s | %s | %s | %s | %s | %s | %s | %s | %s | %s |" % (
                     case, scen, seed, yes("recovered"), yes("vehicle_crashed"),
                     yes("payload_dropped") if scen != "hover" else "n/a", num("max_deviation_m"),
-                    num("recovery_time_s"), note))
+                    num("recovery_time_s"), gaps, note))
     return "\n".join(lines) + "\n"
 
 

@@ -125,3 +125,34 @@ class Outcome(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class LogCompleteness(unittest.TestCase):
+    """Nothing lost: gaps in the truth count everywhere, gaps in the odometry outside the fault."""
+
+    def test_complete_logs_show_one_period(self):
+        m = fo.log_completeness([T, T], [T], 0.0, T[-1], (5.0, 6.0))
+        self.assertAlmostEqual(m["log_truth_max_gap_s"], DT, places=9)
+        self.assertAlmostEqual(m["log_odometry_max_gap_outside_fault_s"], DT, places=9)
+
+    def test_an_odometry_gap_inside_the_window_is_expected(self):
+        odom = T[(T < 5.0) | (T >= 6.0)]
+        m = fo.log_completeness([T], [odom], 0.0, T[-1], (5.0, 6.0))
+        self.assertAlmostEqual(m["log_odometry_max_gap_outside_fault_s"], DT, places=9)
+
+    def test_a_gap_outside_the_window_or_in_any_truth_stream_shows(self):
+        odom = T[(T < 8.0) | (T >= 8.5)]
+        m = fo.log_completeness([T], [T, odom], 0.0, T[-1], (5.0, 6.0))
+        self.assertAlmostEqual(m["log_odometry_max_gap_outside_fault_s"], 0.51, places=6)
+        truth = T[(T < 2.0) | (T >= 2.2)]
+        m = fo.log_completeness([T, truth], [T], 0.0, T[-1], (5.0, 6.0))
+        self.assertAlmostEqual(m["log_truth_max_gap_s"], 0.21, places=6)
+
+    def test_a_log_that_ends_early_shows_at_the_end(self):
+        truth = T[T < 10.0]
+        m = fo.log_completeness([truth], [T], 0.0, T[-1], None)
+        self.assertGreater(m["log_truth_max_gap_s"], 1.9)
+        for stop in (4.0, 5.0):  # the odometry stops before or at the fault and never returns
+            odom = T[T < stop]
+            m = fo.log_completeness([T], [odom], 0.0, T[-1], (5.0, 6.0))
+            self.assertGreater(m["log_odometry_max_gap_outside_fault_s"], 5.9)

@@ -126,10 +126,18 @@ class SweepTest(unittest.TestCase):
                          "cases": {"gust": {}, "lost": {}}}}
         results = [{"case": "gust", "scenario": "hover", "seed": 1, "status": "ok", "note": "",
                     "metrics": {"recovered": 1.0, "vehicle_crashed": 0.0, "payload_dropped": 0.0,
-                                "max_deviation_m": 0.05, "recovery_time_s": 0.5}}]
+                                "max_deviation_m": 0.05, "recovery_time_s": 0.5,
+                                "log_truth_max_gap_s": 0.01,
+                                "log_odometry_max_gap_outside_fault_s": 0.017}},
+                   {"case": "old", "scenario": "hover", "seed": 1, "status": "ok", "note": "",
+                    "metrics": {"recovered": 0.0, "vehicle_crashed": 1.0, "payload_dropped": 0.0,
+                                "max_deviation_m": 0.2}}]
+        plan["grid"]["cases"]["old"] = {}
         md = agg.fault_matrix_markdown(results, plan)
-        self.assertIn("| gust | hover | 1 | yes | no | n/a | 0.050 | 0.500 |  |", md)
-        self.assertIn("| lost | hover | 1 | | | | | | not run |", md)
+        self.assertIn("| gust | hover | 1 | yes | no | n/a | 0.050 | 0.500 | 10 / 17 |  |", md)
+        # A run without the log metrics (an older judge) says so rather than showing nothing.
+        self.assertIn("| old | hover | 1 | no | yes | n/a | 0.200 |  | ? / ? |  |", md)
+        self.assertIn("| lost | hover | 1 | | | | | | | not run |", md)
 
     # -- the output folder -------------------------------------------------------------------------
     def test_existing_output_folder_is_refused_without_resume_or_force(self):
