@@ -7,4 +7,5 @@ flight_recorder:
   subscriber_queue_size: 1000  # roscpp's queue per topic (10 s at 100 Hz while a manager stalls)
   writer_batch: 256            # messages written per lock of the queue
   compression: none            # none | lz4 | bz2
+  chunk_threshold: 65536       # bytes per bag chunk: a crash (no close) loses at most the open one
   topics: []                   # [{topic: NAME, type: PKG/MSG}, ...] or ["NAME:PKG/MSG", ...]

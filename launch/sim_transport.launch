@@ -28,6 +28,7 @@
   <arg name="fault_duration" default=""/>
   <arg name="fault_magnitude" default=""/>
   <arg name="fault_target" default=""/>
+  <arg name="stack_restart_signal" default="INT" doc="how stack_restart stops the manager: INT (a clean stop, its nodelets unload) or KILL (a crash: the flight log is recovered from BAG.active)"/>
   <arg name="fault_recovery_window" default="4.0" doc="s after the fault's end in which it must recover"/>
   <arg name="respawn" default="$(eval fault == 'stack_restart')" doc="the vehicle managers respawn (stack_restart; a scene YAML with one needs respawn:=true)"/>
   <!-- The driver loads the world nodelet once every stack is up and connected to it. -->
@@ -89,6 +90,7 @@
     <param name="fault_start" type="str" value="$(arg fault_start)"/>
     <param name="fault_duration" type="str" value="$(arg fault_duration)"/>
     <param name="fault_target" type="str" value="$(arg fault_target)"/>
+    <param name="stack_restart_signal" type="str" value="$(arg stack_restart_signal)"/>
     <param name="fault_recovery_window" value="$(arg fault_recovery_window)"/>
   </node>
 </launch>

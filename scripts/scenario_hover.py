@@ -135,7 +135,8 @@ class Driver:
             "fault_recovery_window", 4.0, node.is_positive, "must be > 0 s"))
         self.fault_window = fault_outcome.fault_window(self.faults, self.end_time)
         # stack_restart: the harness kills the vehicle's manager at the fault's start.
-        self.restarter = restart.StackRestarter(self.faults, self.mav, self.out_dir, TAG)
+        self.restarter = restart.StackRestarter(self.faults, self.mav, self.out_dir, TAG,
+                                                rospy.get_param("~stack_restart_signal", "INT"))
         # ~fault_only: end the run at the fault's evaluation end (no step, no pull: rostests).
         self.fault_only = bool(rospy.get_param("~fault_only", False))
         if self.fault_window is not None:
@@ -175,7 +176,8 @@ class Driver:
         if ran is None:
             return
         plan, rtf = ran
-        logs, earlier = restart.flight_logs(self.out_dir, [self.mav], self.faults, self.mav)
+        logs, earlier = restart.flight_logs(self.out_dir, [self.mav], self.faults, self.mav,
+                                            self.restarter.crashed)
         bags = earlier + pbag.close_flight_logs(logs)
         self.impacts = pbag.estimator_impacts(bags, [self.mav])
         self.write(self.analyse(bags, plan), rtf)

@@ -264,11 +264,12 @@ def main():
         ("fault", "fault_start", "fault_duration", "fault_target")})
     # stack_restart: the harness kills the target's manager at the fault's start (an empty
     # target is the world's first vehicle, the master).
-    restarter = restart.StackRestarter(faults, names[0], out_dir, TAG)
+    restarter = restart.StackRestarter(faults, names[0], out_dir, TAG,
+                                       rospy.get_param("~stack_restart_signal", "INT"))
     schedule = fly(cfg, names, restarter)
     if schedule is None:
         return 0
-    logs, earlier = restart.flight_logs(out_dir, names, faults, names[0])
+    logs, earlier = restart.flight_logs(out_dir, names, faults, names[0], restarter.crashed)
     bags = earlier + bagtools.close_flight_logs(logs)
     recovery_window = float(rospy.get_param("~fault_recovery_window", 4.0))
     if not (math.isfinite(recovery_window) and recovery_window > 0.0):

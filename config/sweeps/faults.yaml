@@ -6,7 +6,8 @@
 # hover's only vehicle and the transport's slave (firefly2); wire_break and wire_snag the slave's
 # wire. wind is permanent from its start (a constant 2 m/s along +x: the launch line's direction).
 # stack_restart kills the target's nodelet manager at the start (respawned by roslaunch; the
-# world withholds its states for 1 s, then waits for the new stack: docs/faults.md).
+# world withholds its states for 1 s, then waits for the new stack: docs/faults.md) with SIGINT (a
+# clean stop); stack_crash with SIGKILL (a crash: the first flight log is recovered by reindexing).
 scenarios: [hover, transport]
 seeds: [1]
 timeout: 900
@@ -83,3 +84,10 @@ cases:
     fault_start: {hover: 7.0, transport: 10.5}
     fault_duration: 1.0
     fault_target: {hover: firefly1, transport: firefly2}
+  stack_crash_1s:
+    scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
+    fault: stack_restart
+    fault_start: {hover: 7.0, transport: 10.5}
+    fault_duration: 1.0
+    fault_target: {hover: firefly1, transport: firefly2}
+    stack_restart_signal: KILL

@@ -18,7 +18,18 @@ import rosgraph
 import rospy
 
 NAME = "stack_restart"
-KILL_SIGNAL = signal.SIGINT  # a clean stop: the manager unloads its nodelets, the bag closes
+# How the manager is stopped (the drivers' ~stack_restart_signal): INT is a clean stop (the
+# manager unloads its nodelets, the first bag closes), KILL a crash (nothing runs down: the
+# first bag is left BAG.active, recovered by reindexing, recover_active_bag).
+KILL_SIGNALS = {"INT": signal.SIGINT, "KILL": signal.SIGKILL}
+
+
+def kill_signal(name):
+    """The signal of ~stack_restart_signal; ValueError naming the parameter otherwise."""
+    if name not in KILL_SIGNALS:
+        raise ValueError("~stack_restart_signal must be one of %s, got %r"
+                         % ("/".join(sorted(KILL_SIGNALS)), name))
+    return KILL_SIGNALS[name]
 
 
 def restart_bag_path(out_dir, mav, n=1):
@@ -113,7 +124,9 @@ class StackRestarter:
     end would let the old stack answer the world's handshake: that run is refused
     (RuntimeError), never judged as a restart."""
 
-    def __init__(self, faults, default_target, out_dir, tag):
+    def __init__(self, faults, default_target, out_dir, tag, signal_name="INT"):
+        self.signal = kill_signal(signal_name)
+        self.crashed = self.signal == signal.SIGKILL  # its recorders' bags need recovery
         self.pending = sorted(restart_faults(faults, default_target), key=lambda f: f[1])
         self.out_dir = out_dir
         self.tag = tag
@@ -155,7 +168,7 @@ class StackRestarter:
             raise RuntimeError("%s: sim time %.3f s already at the window's end %.3f s before "
                                "the kill of %s" % (NAME, t_kill, window_end, manager))
         wall0 = time.monotonic()
-        os.kill(pid, KILL_SIGNAL)
+        os.kill(pid, self.signal)
         # The old plan's latched publisher would hand the new stack a plan stamped 0 ("now"):
         # replaced at once by one latching the plan from the window's end.
         replaced = []
@@ -167,7 +180,7 @@ class StackRestarter:
             replaced.append((fresh, message))
         self.plans[mav] = replaced
         rospy.loginfo("%s: %s (pid %d) sent signal %d at t = %.3f s", self.tag, manager, pid,
-                      KILL_SIGNAL, t_kill)
+                      self.signal, t_kill)
         while alive(pid) and time.monotonic() - wall0 < 30.0:
             time.sleep(0.01)
         if alive(pid):
@@ -178,11 +191,29 @@ class StackRestarter:
         self.log.append((mav, t_kill, pid, gone))
 
 
-def flight_logs(out_dir, mavs, faults, default_target):
+def recover_active_bag(path):
+    """A crashed recorder's BAG.active (never closed: no index) reindexed into BAG, as `rosbag
+    reindex` does; what its writer had not written yet is lost. Returns the messages recovered.
+    RuntimeError if there is nothing to recover."""
+    import rosbag
+    active = path + ".active"
+    if not os.path.exists(active):
+        raise RuntimeError("%s: neither %s nor %s.active exists" % (NAME, path, path))
+    with rosbag.Bag(active, "a", allow_unindexed=True) as b:
+        for _ in b.reindex():
+            pass
+    os.rename(active, path)
+    with rosbag.Bag(path) as b:
+        return b.get_message_count()
+
+
+def flight_logs(out_dir, mavs, faults, default_target, crashed=False):
     """([(close service, bag path)] of the recorders running at the end, [earlier bags]):
     bag.flight_logs with each restarted vehicle's last bag, and the bags its killed recorders
-    left (closed when their manager stopped). RuntimeError if one of those is missing or was
-    not closed (BAG.active left): its log up to the fault would be incomplete."""
+    left. After a clean stop (crashed False) each must have been closed by its manager:
+    RuntimeError if one is missing or left BAG.active (its log up to the fault would be
+    incomplete). After a crash (crashed True) a BAG.active is recovered (recover_active_bag) and
+    the judges' log gaps show what was lost."""
     from . import bag
     logs, earlier = [], []
     for service, path in bag.flight_logs(out_dir, mavs):
@@ -193,6 +224,9 @@ def flight_logs(out_dir, mavs, faults, default_target):
             path = paths[-1]
         logs.append((service, path))
     for path in earlier:
+        if crashed and not os.path.exists(path):
+            n = recover_active_bag(path)
+            rospy.loginfo("%s: recovered %d messages of the crashed recorder's %s", NAME, n, path)
         if not os.path.exists(path) or os.path.exists(path + ".active"):
             raise RuntimeError("%s: the killed recorder's %s was not closed" % (NAME, path))
     return logs, earlier

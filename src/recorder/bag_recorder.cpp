@@ -145,6 +145,7 @@ BagRecorder::BagRecorder(const RecorderConfig& config)
   } catch (const rosbag::BagException& e) {
     throw RecorderError("cannot write " + active_file_ + ": " + e.what());
   }
+  bag_.setChunkThreshold(config_.chunk_threshold);
   switch (config_.compression) {
     case Compression::kLz4:
       bag_.setCompression(rosbag::compression::LZ4);

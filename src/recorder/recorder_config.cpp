@@ -134,6 +134,11 @@ RecorderConfig recorderConfigFrom(const ParameterReader& root) {
     throw ParameterError(r.fullKey("writer_batch"), "must be in [1, 1e5] messages");
   }
   c.writer_batch = static_cast<std::size_t>(batch);
+  const int chunk = r.integer("chunk_threshold", static_cast<int>(c.chunk_threshold));
+  if (chunk < 4096 || chunk > 100000000) {
+    throw ParameterError(r.fullKey("chunk_threshold"), "must be in [4096, 1e8] bytes");
+  }
+  c.chunk_threshold = static_cast<std::uint32_t>(chunk);
   const std::string compression = r.text("compression", "none");
   if (compression == "none") {
     c.compression = Compression::kNone;

@@ -114,5 +114,9 @@ TEST(RecorderConfig, ImpossibleSizesAndCompressionAreRefused) {
             std::string::npos);
   EXPECT_NE(load("{flight_recorder: {writer_batch: 0}}").find("writer_batch"), std::string::npos);
   EXPECT_NE(load("{flight_recorder: {compression: zip}}").find("compression"), std::string::npos);
+  EXPECT_NE(load("{flight_recorder: {chunk_threshold: 100}}").find("chunk_threshold"),
+            std::string::npos);
+  EXPECT_NE(load("{flight_recorder: {chunk_threshold: 200000000}}").find("chunk_threshold"),
+            std::string::npos);
   EXPECT_EQ(load("{flight_recorder: {compression: lz4, queue_capacity: 10}}"), "");
 }

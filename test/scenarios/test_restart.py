@@ -1,6 +1,9 @@
 """pfc_scenario.restart: which faults are stack restarts, their targets and windows, and the
 flight logs a restarted vehicle leaves (OUT/<mav>.bag, then OUT/<mav>.restartN.bag)."""
 import os
+import signal
+import subprocess
+import sys
 import tempfile
 import unittest
 
@@ -41,6 +44,60 @@ class RestartFaults(unittest.TestCase):
             self.assertIn(("/firefly1/flight_recorder/close",
                            os.path.join(out, "firefly1.restart1.bag")), logs)
             self.assertIn(("/flight_recorder/close", os.path.join(out, "world.bag")), logs)
+
+    def test_the_kill_signal_is_int_or_kill_and_named_when_refused(self):
+        self.assertEqual(restart.kill_signal("INT"), signal.SIGINT)
+        self.assertEqual(restart.kill_signal("KILL"), signal.SIGKILL)
+        for bad in ("TERM", "int", "", "9"):
+            with self.assertRaises(ValueError) as e:
+                restart.kill_signal(bad)
+            self.assertIn("~stack_restart_signal", str(e.exception))
+
+    def test_a_crashed_recorders_bag_is_recovered_up_to_what_it_wrote(self):
+        faults = [{"name": "stack_restart", "start": 7.0, "duration": 2.0, "target": ""}]
+        with tempfile.TemporaryDirectory() as out:
+            first = os.path.join(out, "firefly1.bag")
+            # A recorder killed mid-write: 3000 messages written, never closed (no index).
+            crash = subprocess.run([sys.executable, "-c", CRASHING_WRITER, first + ".active"],
+                                   capture_output=True, text=True)
+            self.assertEqual(crash.returncode, 0, crash.stderr)
+            self.assertFalse(os.path.exists(first))
+            # A clean stop must have closed it: refused.
+            with self.assertRaises(RuntimeError):
+                restart.flight_logs(out, ["firefly1"], faults, "firefly1")
+            logs, earlier = restart.flight_logs(out, ["firefly1"], faults, "firefly1",
+                                                crashed=True)
+            self.assertEqual(earlier, [first])
+            self.assertFalse(os.path.exists(first + ".active"))
+            import rosbag
+            with rosbag.Bag(first) as b:
+                stamps = [t.to_sec() for _, _, t in b.read_messages(topics=["/firefly1/odometry"])]
+            # Everything up to the last closed chunk: at most one 64 KB chunk (~90 of these
+            # ~720-byte messages) lost, in order.
+            self.assertGreaterEqual(len(stamps), 3000 - 100)
+            self.assertLessEqual(len(stamps), 3000)
+            self.assertEqual(stamps, sorted(stamps))
+            # Nothing to recover: refused, not silently judged.
+            os.remove(first)
+            with self.assertRaises(RuntimeError):
+                restart.flight_logs(out, ["firefly1"], faults, "firefly1", crashed=True)
+
+
+# Writes 3000 odometry messages into argv[1] with the rosbag API (the recorder's chunk size),
+# flushes the file and exits without closing the bag: what a SIGKILL leaves of an uncompressed
+# bag.
+CRASHING_WRITER = """
+import os, sys
+import rosbag, rospy
+from nav_msgs.msg import Odometry
+b = rosbag.Bag(sys.argv[1], "w", chunk_threshold=65536)  # config/flight_recorder.yaml's
+for i in range(3000):
+    m = Odometry()
+    m.header.stamp = rospy.Time.from_sec(0.01 * (i + 1))
+    b.write("/firefly1/odometry", m, m.header.stamp)
+b._file.flush()
+os._exit(0)
+"""
 
 
 

@@ -3,6 +3,7 @@
 // Configuration of the flight recorder (ROS-free so the nodelet and the tests validate the same
 // way): which topics with which message types, the bag file, the queue sizes.
 #include <yaml-cpp/yaml.h>
+#include <cstdint>
 
 #include <cstddef>
 #include <string>
@@ -26,6 +27,9 @@ struct RecorderConfig {
   int subscriber_queue_size = 1000;    ///< roscpp's per-subscription queue (messages)
   std::size_t writer_batch = 256;      ///< messages written per lock of the queue
   Compression compression = Compression::kNone;
+  /// Bytes per rosbag chunk. A recorder that dies without closing leaves BAG.active, which a
+  /// reindex recovers up to the last closed chunk: the open one (at most this much) is lost.
+  std::uint32_t chunk_threshold = 65536;
   std::vector<TopicSpec> topics;
 };
 
