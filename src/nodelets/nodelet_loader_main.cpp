@@ -6,14 +6,16 @@
 // In a stack restart that timeout failed to fire for some loaders (their nodelets were then
 // never loaded into the respawned manager, and the vehicle never answered). This loader keeps
 // the bond (the manager still unloads the nodelet when the loader dies) and also watches the
-// manager's registration at the master: gone, or registered under another XML-RPC URI or pid
-// (a new process of the same name), means the manager this nodelet lives in is gone.
+// manager's registration at the master and its process: unregistered, registered under another
+// XML-RPC URI (a new process of the same name), or its pid gone means the manager this nodelet
+// lives in is gone.
 #include <bondcpp/bond.h>
 #include <nodelet/NodeletLoad.h>
 #include <nodelet/NodeletUnload.h>
 #include <ros/network.h>
 #include <ros/ros.h>
 #include <ros/xmlrpc_manager.h>
+#include <signal.h>
 #include <unistd.h>
 #include <xmlrpcpp/XmlRpcClient.h>
 
@@ -56,30 +58,45 @@ struct ManagerIdentity {
   bool operator==(const ManagerIdentity& o) const { return uri == o.uri && pid == o.pid; }
 };
 
-ManagerIdentity lookUp(const std::string& manager) {
-  ManagerIdentity id;
+/// The manager's URI at the master; empty when it is not registered.
+std::string registeredUri(const std::string& manager) {
   XmlRpc::XmlRpcValue args, result, payload;
   args[0] = ros::this_node::getName();
   args[1] = manager;
   if (!ros::master::execute("lookupNode", args, result, payload, false) ||
       payload.getType() != XmlRpc::XmlRpcValue::TypeString) {
-    return id;
+    return "";
   }
-  const std::string uri = static_cast<std::string>(payload);
+  return static_cast<std::string>(payload);
+}
+
+/// URI and pid (XML-RPC getPid of the process at that URI). Empty URI = not registered or
+/// nobody answers there (a dead process's registration).
+ManagerIdentity lookUp(const std::string& manager) {
+  ManagerIdentity id;
+  const std::string uri = registeredUri(manager);
   std::string host;
   uint32_t port = 0;
-  if (!ros::network::splitURI(uri, host, port)) return id;
+  if (uri.empty() || !ros::network::splitURI(uri, host, port)) return id;
   XmlRpc::XmlRpcClient client(host.c_str(), static_cast<int>(port), "/");
   XmlRpc::XmlRpcValue pid_args, pid_result;
   pid_args[0] = ros::this_node::getName();
   if (!client.execute("getPid", pid_args, pid_result) ||
       pid_result.getType() != XmlRpc::XmlRpcValue::TypeArray || pid_result.size() != 3 ||
       pid_result[2].getType() != XmlRpc::XmlRpcValue::TypeInt) {
-    return id;  // registered, but nobody answers at that URI: a dead process's registration
+    return id;
   }
   id.uri = uri;
   id.pid = static_cast<int>(pid_result[2]);
   return id;
+}
+
+/// Still the manager the nodelet was loaded into? Asks the master (not the manager: no wake-up
+/// of the flight process per check), and, when that pid is a process of this machine (a
+/// manager and its loaders run together), the kernel. Otherwise asks the manager's getPid.
+bool stillThere(const std::string& manager, const ManagerIdentity& loaded_into, bool local) {
+  if (!local) return lookUp(manager) == loaded_into;
+  return registeredUri(manager) == loaded_into.uri && ::kill(loaded_into.pid, 0) == 0;
 }
 
 std::string randomHex() {
@@ -164,6 +181,7 @@ int main(int argc, char** argv) {
   }
   bond::Bond bond(manager + "/bond", load.request.bond_id);
   bond.start();
+  const bool local = ::kill(loaded_into.pid, 0) == 0;
 
   bool manager_gone = false;
   ros::WallTime next_check = ros::WallTime::now() + ros::WallDuration(watch_period);
@@ -175,11 +193,9 @@ int main(int argc, char** argv) {
     }
     if (ros::WallTime::now() >= next_check) {
       next_check += ros::WallDuration(watch_period);
-      const ManagerIdentity now = lookUp(manager);
-      if (!(now == loaded_into)) {
-        ROS_WARN("%s: %s is gone (%s), exiting so that the nodelet is loaded again", name.c_str(),
-                 manager.c_str(),
-                 now.uri.empty() ? "not registered or not answering" : "another process now");
+      if (!stillThere(manager, loaded_into, local)) {
+        ROS_WARN("%s: %s (pid %d) is gone, exiting so that the nodelet is loaded again",
+                 name.c_str(), manager.c_str(), loaded_into.pid);
         manager_gone = true;
         break;
       }
