@@ -13,10 +13,12 @@
 
 #include <boost/make_shared.hpp>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <map>
 #include <mutex>
 #include <string>
+#include <vector>
 
 #include "passive_force_control/ForceEstimatorStatus.h"
 #include "passive_force_control/RotorSpeeds.h"
@@ -44,7 +46,8 @@ struct Received {
   std::map<std::int64_t, std::array<double, 16>> covariance;
   ForceEstimatorStatus last_status;
   int status_count = 0;
-  std::map<std::string, std::string> diagnostics;  // key -> value of our latest entry
+  std::map<std::int64_t, std::uint64_t> rotor_handled;  // odometry stamp -> rotor msgs handled
+  std::map<std::string, std::string> diagnostics;       // key -> value of our latest entry
   std::uint8_t diagnostics_level = 255;
   ros::WallTime diagnostics_time;
 };
@@ -111,6 +114,8 @@ TEST(ForceEstimatorNodelet, ConvergesToTheKnownForceAndEqualsTheCoreLibrary) {
     std::lock_guard<std::mutex> lock(rx.mutex);
     rx.last_status = *m;
     ++rx.status_count;
+    rx.rotor_handled[m->header.stamp.toNSec()] =
+        m->rotor_speeds_accepted + m->rotor_speeds_rejected;
   };
   ros::Subscriber s1 =
       nh.subscribe<geometry_msgs::WrenchStamped>("external_wrench", 1000, on_wrench);
@@ -152,8 +157,8 @@ TEST(ForceEstimatorNodelet, ConvergesToTheKnownForceAndEqualsTheCoreLibrary) {
   test::SyntheticFlight flight(vehicle, test::Trajectory::kHover,
                                test::stepProfile({{kPullStart, 1e9, pull}}),
                                static_cast<unsigned>(seed));
-  std::map<std::int64_t, Eigen::Vector4d> expected_wrench;
-  std::map<std::int64_t, std::array<double, 16>> expected_covariance;
+  std::vector<RotorSpeeds::ConstPtr> rotors;
+  std::vector<nav_msgs::Odometry::ConstPtr> odometries;
   const int frames = static_cast<int>(kDuration / test::SyntheticFlight::kSamplePeriod);
   int bad_odometry = 0, bad_rotor = 0;
   for (int k = 0; k < frames && ros::ok(); ++k) {
@@ -171,14 +176,49 @@ TEST(ForceEstimatorNodelet, ConvergesToTheKnownForceAndEqualsTheCoreLibrary) {
       rotor->angular_velocities.resize(5);
       ++bad_rotor;
     }
-    rotor_pub.publish(RotorSpeeds::ConstPtr(rotor));
-    core.addRotorSpeeds(rotor->header.stamp.toSec(), rotor->angular_velocities.data(),
-                        rotor->angular_velocities.size());
-    ros::WallDuration(0.004).sleep();  // rotor speeds k arrive before odometry k
-    odometry_pub.publish(nav_msgs::Odometry::ConstPtr(odometry));
+    rotors.push_back(rotor);
+    rotor_pub.publish(rotors.back());
+    ros::WallDuration(0.004).sleep();  // rotor speeds k usually arrive before odometry k
+    odometries.push_back(odometry);
+    odometry_pub.publish(odometries.back());
+    ros::WallDuration(0.006).sleep();  // 100 Hz
+  }
+  // Let the last messages arrive.
+  const std::int64_t last_key = odometries.back()->header.stamp.toNSec();
+  const ros::WallTime drain = ros::WallTime::now() + ros::WallDuration(5.0);
+  while (ros::WallTime::now() < drain) {
+    {
+      std::lock_guard<std::mutex> lock(rx.mutex);
+      if (rx.covariance.count(last_key) > 0 && rx.rotor_handled.count(last_key) > 0) break;
+    }
+    ros::WallDuration(0.05).sleep();
+  }
+  ros::WallDuration(0.2).sleep();
+
+  // The core on the same messages in the order the nodelet handled them. ROS orders messages
+  // per topic, not across the two: on a loaded machine odometry k may be handled before rotor
+  // speeds k. Each odometry's status says how many rotor messages had been handled by then.
+  std::map<std::int64_t, Eigen::Vector4d> expected_wrench;
+  std::map<std::int64_t, std::array<double, 16>> expected_covariance;
+  int reordered = 0;
+  std::size_t next_rotor = 0;
+  for (std::size_t k = 0; k < odometries.size(); ++k) {
+    const auto& odometry = odometries[k];
+    const std::int64_t key = odometry->header.stamp.toNSec();
+    std::size_t handled = k + 1;  // no status (none is lost at this rate): the publish order
+    {
+      std::lock_guard<std::mutex> lock(rx.mutex);
+      const auto it = rx.rotor_handled.find(key);
+      if (it != rx.rotor_handled.end()) handled = static_cast<std::size_t>(it->second);
+    }
+    reordered += handled != k + 1;
+    for (; next_rotor < handled && next_rotor < rotors.size(); ++next_rotor) {
+      const auto& rotor = rotors[next_rotor];
+      core.addRotorSpeeds(rotor->header.stamp.toSec(), rotor->angular_velocities.data(),
+                          rotor->angular_velocities.size());
+    }
     if (core.addOdometry(fromMessage(*odometry)) == estimation::InputVerdict::kAccepted &&
         core.initialized()) {
-      const std::int64_t key = odometry->header.stamp.toNSec();
       if (core.valid()) {
         expected_wrench[key] = Eigen::Vector4d(core.wrench().force.x(), core.wrench().force.y(),
                                                core.wrench().force.z(), core.wrench().yaw_torque);
@@ -190,19 +230,11 @@ TEST(ForceEstimatorNodelet, ConvergesToTheKnownForceAndEqualsTheCoreLibrary) {
       }
       expected_covariance[key] = flat;
     }
-    ros::WallDuration(0.006).sleep();  // 100 Hz
   }
-  // Let the last messages arrive.
-  const std::int64_t last_key = expected_covariance.rbegin()->first;
-  const ros::WallTime drain = ros::WallTime::now() + ros::WallDuration(5.0);
-  while (ros::WallTime::now() < drain) {
-    {
-      std::lock_guard<std::mutex> lock(rx.mutex);
-      if (rx.covariance.count(last_key) > 0) break;
-    }
-    ros::WallDuration(0.05).sleep();
-  }
-  ros::WallDuration(0.2).sleep();
+  std::printf(
+      "[force_estimator_rostest] %d of %zu odometry messages handled with another number "
+      "of rotor messages than published before them\n",
+      reordered, odometries.size());
 
   // One more diagnostics period so that the report includes the whole flight.
   const ros::WallTime flight_end = ros::WallTime::now();
@@ -225,7 +257,13 @@ TEST(ForceEstimatorNodelet, ConvergesToTheKnownForceAndEqualsTheCoreLibrary) {
   EXPECT_EQ(rx.diagnostics.count("odometry rate [Hz]"), 1u);
   EXPECT_NE(rx.diagnostics_level, diagnostic_msgs::DiagnosticStatus::ERROR);
 
-  // (2) The wrapper adds no math: identical numbers for identical messages.
+  // (2) The wrapper adds no math: identical numbers for identical messages. The replay above
+  // assumes the nodelet got every message (roscpp's subscriber queue drops silently).
+  ASSERT_EQ(rx.last_status.odometry_accepted + rx.last_status.odometry_rejected, odometries.size())
+      << "odometry lost before the nodelet: the exact comparison would not be like for like";
+  ASSERT_EQ(rx.last_status.rotor_speeds_accepted + rx.last_status.rotor_speeds_rejected,
+            rotors.size())
+      << "rotor speeds lost before the nodelet: the exact comparison would not be like for like";
   ASSERT_GT(expected_wrench.size(), 500u);
   EXPECT_GE(rx.wrench.size(), expected_wrench.size() * 95 / 100) << "wrench messages lost";
   int compared = 0;
