@@ -225,8 +225,9 @@ class Driver:
         m["fault_odometry_max_gap_s"] = pbag.max_gap(t_e, start, end) if end > start else 0.0
         m["fault_true_force_max_N"] = float(np.max(np.linalg.norm(
             a["w"][(t >= start) & (t <= max(end, start + 0.01))], axis=1)))
-        m.update(fault_outcome.log_completeness([t], [t_e], self.takeoff_start, t[-1],
-                                                (start, end)))
+        m.update(fault_outcome.log_completeness(
+            [t], [t_e], self.takeoff_start, t[-1],
+            fault_outcome.state_gap_window(self.faults, t[-1])))
         restarts = restart.restart_faults(self.faults, self.mav)
         if restarts:
             # The restarted stack's first odometry stamp

@@ -184,7 +184,8 @@ def analyse(cfg, schedule, bag_path, out_dir, k_z, faults=(), recovery_window=4.
         # vehicle's odometry in its own log outside the fault's window.
         metrics.update(fault_outcome.log_completeness(
             [data[topics[n].odometry][0] for n in names] + [data["/ground_truth/payload/pose"][0]],
-            [data["/%s/odometry" % n][0] for n in names], schedule.t0, schedule.end, window))
+            [data["/%s/odometry" % n][0] for n in names], schedule.t0, schedule.end,
+            fault_outcome.state_gap_window(faults, schedule.end)))
 
     # Time series.
     cols = {"t": t_grid - schedule.t0,

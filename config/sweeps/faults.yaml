@@ -21,12 +21,38 @@ cases:
     fault_start: {hover: 7.0, transport: 10.5}
     fault_duration: 1.0
     fault_target: {hover: firefly1, transport: firefly2}
+  odometry_dropout_100ms:
+    scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
+    fault: odometry_dropout
+    fault_start: {hover: 7.0, transport: 10.5}
+    fault_duration: 0.1
+    fault_target: {hover: firefly1, transport: firefly2}
+  odometry_dropout_permanent:
+    scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
+    fault: odometry_dropout
+    fault_start: {hover: 7.0, transport: 10.5}
+    fault_duration: 0.0
+    fault_target: {hover: firefly1, transport: firefly2}
   lcm_loss_10pct:
     scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
     fault: lcm_loss
     fault_start: {hover: 7.0, transport: 10.5}
     fault_duration: 2.0
     fault_magnitude: 0.1
+    fault_target: {hover: firefly1, transport: firefly2}
+  lcm_loss_50pct:
+    scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
+    fault: lcm_loss
+    fault_start: {hover: 7.0, transport: 10.5}
+    fault_duration: 2.0
+    fault_magnitude: 0.5
+    fault_target: {hover: firefly1, transport: firefly2}
+  lcm_delay_50ms:
+    scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
+    fault: lcm_delay
+    fault_start: {hover: 7.0, transport: 10.5}
+    fault_duration: 1.0
+    fault_magnitude: 0.05
     fault_target: {hover: firefly1, transport: firefly2}
   lcm_delay_100ms:
     scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
@@ -40,6 +66,12 @@ cases:
     fault: rotor_efficiency
     fault_start: {hover: 7.0, transport: 10.5}
     fault_magnitude: 0.8
+    fault_target: {hover: firefly1, transport: firefly2}
+  rotor_60pct:
+    scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
+    fault: rotor_efficiency
+    fault_start: {hover: 7.0, transport: 10.5}
+    fault_magnitude: 0.6
     fault_target: {hover: firefly1, transport: firefly2}
   rotor_failure:
     scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}

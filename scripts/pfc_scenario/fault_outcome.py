@@ -69,6 +69,21 @@ def fault_window(faults, run_end):
     return start, min(max(end, start), run_end)
 
 
+# Faults that withhold a vehicle's states: a permanent one leaves its odometry gap to the end.
+STATE_WITHHOLDING = ("odometry_dropout", "lcm_loss")
+
+
+def state_gap_window(faults, run_end):
+    """fault_window for the logs' completeness: a permanent (duration 0) odometry dropout or
+    LCM loss withholds states to the run's end, so its window ends there; None without faults."""
+    window = fault_window(faults, run_end)
+    if window is None:
+        return None
+    permanent = any(str(f.get("name")) in STATE_WITHHOLDING and
+                    not float(f.get("duration", 0.0) or 0.0) for f in faults)
+    return (window[0], run_end) if permanent else window
+
+
 def vertical_speed(t, z):
     """dz/dt by central differences (one-sided at the ends)."""
     t = np.asarray(t, dtype=float)

@@ -156,3 +156,17 @@ class LogCompleteness(unittest.TestCase):
             odom = T[T < stop]
             m = fo.log_completeness([T], [odom], 0.0, T[-1], (5.0, 6.0))
             self.assertGreater(m["log_odometry_max_gap_outside_fault_s"], 5.9)
+
+    def test_a_permanent_dropout_withholds_the_odometry_to_the_end(self):
+        dropout = [{"name": "odometry_dropout", "start": 5.0, "duration": 0.0}]
+        self.assertEqual(fo.state_gap_window(dropout, 12.0), (5.0, 12.0))
+        for name in ("gust", "wire_break"):  # permanent, but the states keep coming
+            self.assertEqual(fo.state_gap_window([{"name": name, "start": 5.0}], 12.0),
+                             (5.0, 5.0))
+        timed = [{"name": "lcm_loss", "start": 5.0, "duration": 1.0}]
+        self.assertEqual(fo.state_gap_window(timed, 12.0), (5.0, 6.0))
+        self.assertIsNone(fo.state_gap_window([], 12.0))
+        odom = T[T < 5.0]
+        m = fo.log_completeness([T], [odom], 0.0, T[-1], fo.state_gap_window(dropout, T[-1]))
+        self.assertAlmostEqual(m["log_odometry_max_gap_outside_fault_s"], DT, places=9)
+
