@@ -11,7 +11,7 @@ endif()
 add_compile_options(-Wall -Wextra -Wno-unused-parameter)
 
 find_package(catkin REQUIRED COMPONENTS
-  bondcpp diagnostic_msgs diagnostic_updater geometry_msgs message_generation nav_msgs nodelet pluginlib
+  diagnostic_msgs diagnostic_updater geometry_msgs message_generation nav_msgs nodelet pluginlib
   roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2 tf2_eigen tf2_geometry_msgs tf2_ros
   trajectory_msgs visualization_msgs)
 find_package(Eigen3 REQUIRED)
@@ -26,7 +26,7 @@ generate_messages(DEPENDENCIES geometry_msgs std_msgs)
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES pfc_model
-  CATKIN_DEPENDS bondcpp diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs nodelet
+  CATKIN_DEPENDS diagnostic_msgs diagnostic_updater geometry_msgs message_runtime nav_msgs nodelet
                  pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs tf2 tf2_eigen
                  tf2_geometry_msgs tf2_ros trajectory_msgs visualization_msgs
   DEPENDS EIGEN3)

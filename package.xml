@@ -22,7 +22,6 @@
   <exec_depend>rviz</exec_depend>
 
   <depend>roscpp</depend>
-  <depend>bondcpp</depend>
   <depend>nodelet</depend>
   <depend>pluginlib</depend>
   <depend>std_msgs</depend>

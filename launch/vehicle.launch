@@ -50,8 +50,8 @@
       <param name="num_worker_threads" value="$(arg num_worker_threads)"/>
     </node>
     <!-- The nodelet loaders below (pfc_nodelet_loader: `nodelet load` that also exits when the
-         manager is gone, so respawn:=true reloads it; docs/faults.md) only load their nodelet,
-         keep its bond and watch the manager (steady-clock and wall timers): without /clock they
+         manager is gone, so respawn:=true reloads it; docs/faults.md) only load their nodelet
+         and watch the manager (no bond, wall-clock checks): without /clock they
          are not woken at every lockstep step (the nodelets run on the manager's clock; none of
          them uses /clock itself). Not with publish_clock: a
          loader's remaps apply to its nodelet, and the bridge then publishes /clock itself. -->

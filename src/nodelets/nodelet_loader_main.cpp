@@ -2,14 +2,16 @@
 // `nodelet load`, and exits when that manager is gone, so that roslaunch respawns it into the
 // manager's successor (vehicle.launch respawn:=true, docs/faults.md "stack_restart").
 //
-// `nodelet load` learns of its manager's death only through the bond's heartbeat timeout (4 s).
-// In a stack restart that timeout failed to fire for some loaders (their nodelets were then
-// never loaded into the respawned manager, and the vehicle never answered). This loader keeps
-// the bond (the manager still unloads the nodelet when the loader dies) and also watches the
-// manager's registration at the master and its process: unregistered, registered under another
-// XML-RPC URI (a new process of the same name), or its pid gone means the manager this nodelet
-// lives in is gone.
-#include <bondcpp/bond.h>
+// `nodelet load` ties loader and nodelet by a bond with a 4 s heartbeat timeout (wall clock). It
+// failed both ways here: in a stack restart the timeout did not fire for some loaders (their
+// nodelets were never loaded into the respawned manager, the vehicle never answered), and under
+// load it fired spuriously (a world recorder unloaded mid-run; the same is known of flight
+// stacks elsewhere: a nodelet unloaded in flight). This loader makes no bond. It watches the
+// manager's registration at the master and its process instead: unregistered, registered under
+// another XML-RPC URI (a new process of the same name), or its pid gone means the manager this
+// nodelet lived in is gone. The price: a loader killed by SIGKILL leaves its nodelet loaded; the
+// respawned loader unloads that one first (the manager's `list` names it).
+#include <nodelet/NodeletList.h>
 #include <nodelet/NodeletLoad.h>
 #include <nodelet/NodeletUnload.h>
 #include <ros/network.h>
@@ -19,11 +21,11 @@
 #include <unistd.h>
 #include <xmlrpcpp/XmlRpcClient.h>
 
+#include <algorithm>
 #include <atomic>
 #include <csignal>
 #include <cstdio>
 #include <cstring>
-#include <random>
 #include <string>
 #include <vector>
 
@@ -47,8 +49,9 @@ const char* const kUsage =
     "under this node's name, with this node's remappings and private parameters, like\n"
     "`nodelet load`. Exits (status 0) when the manager is gone: unregistered at the master, or\n"
     "registered again by another process (new URI or pid); with roslaunch respawn=\"true\" the\n"
-    "loader then loads the nodelet into the new manager. Exits on a broken bond as `nodelet load`\n"
-    "does. On SIGINT/SIGTERM/shutdown it unloads the nodelet and exits.\n"
+    "loader then loads the nodelet into the new manager. No bond: a nodelet of the same name left\n"
+    "in the manager (its loader was killed) is unloaded first. On SIGINT/SIGTERM/shutdown it\n"
+    "unloads the nodelet and exits.\n"
     "Parameter ~watch_period (s, default 0.5, in (0, 5]): how often the manager is checked.\n";
 
 /// The manager's identity: its XML-RPC URI at the master and its pid. Empty URI = not there.
@@ -99,11 +102,13 @@ bool stillThere(const std::string& manager, const ManagerIdentity& loaded_into, 
   return registeredUri(manager) == loaded_into.uri && ::kill(loaded_into.pid, 0) == 0;
 }
 
-std::string randomHex() {
-  std::random_device device;
-  char buffer[33];
-  std::snprintf(buffer, sizeof buffer, "%08x%08x%08x%08x", device(), device(), device(), device());
-  return buffer;
+void unloadFrom(ros::NodeHandle& nh, const std::string& manager, const std::string& name) {
+  nodelet::NodeletUnload unload;
+  unload.request.name = name;
+  ros::ServiceClient client = nh.serviceClient<nodelet::NodeletUnload>(manager + "/unload_nodelet");
+  if (!client.call(unload) || !unload.response.success) {
+    ROS_WARN("%s: could not unload from %s", name.c_str(), manager.c_str());
+  }
 }
 
 }  // namespace
@@ -148,10 +153,8 @@ int main(int argc, char** argv) {
     load.request.remap_target_args.push_back(remap.second);
   }
   load.request.my_argv = my_argv;
-  load.request.bond_id = name + "_" + randomHex();
+  // No bond_id: no bond (see the top of this file).
 
-  ros::AsyncSpinner spinner(1);  // the bond's timers and status messages
-  spinner.start();
   ros::ServiceClient load_client =
       nh.serviceClient<nodelet::NodeletLoad>(manager + "/load_nodelet");
   ROS_INFO("Loading nodelet %s of type %s into %s", name.c_str(), type.c_str(), manager.c_str());
@@ -161,6 +164,15 @@ int main(int argc, char** argv) {
   if (g_shutdown_requested) {
     ros::shutdown();
     return 0;
+  }
+  // A nodelet of this name left by a killed loader (no bond unloaded it): unload it first.
+  nodelet::NodeletList list;
+  if (ros::service::call(manager + "/list", list) &&
+      std::find(list.response.nodelets.begin(), list.response.nodelets.end(), name) !=
+          list.response.nodelets.end()) {
+    ROS_WARN("%s: %s still holds a nodelet of this name (its loader died): unloading it first",
+             name.c_str(), manager.c_str());
+    unloadFrom(nh, manager, name);
   }
   // The identity before and after the call: a manager that restarted in between would hold no
   // nodelet of ours, so that load counts as failed (roslaunch retries with respawn).
@@ -179,18 +191,11 @@ int main(int argc, char** argv) {
     ros::shutdown();
     return 1;
   }
-  bond::Bond bond(manager + "/bond", load.request.bond_id);
-  bond.start();
   const bool local = ::kill(loaded_into.pid, 0) == 0;
 
   bool manager_gone = false;
   ros::WallTime next_check = ros::WallTime::now() + ros::WallDuration(watch_period);
   while (!g_shutdown_requested) {
-    if (bond.isBroken()) {
-      ROS_INFO("%s: bond to %s broken, exiting", name.c_str(), manager.c_str());
-      manager_gone = true;
-      break;
-    }
     if (ros::WallTime::now() >= next_check) {
       next_check += ros::WallDuration(watch_period);
       if (!stillThere(manager, loaded_into, local)) {
@@ -202,16 +207,7 @@ int main(int argc, char** argv) {
     }
     ros::WallDuration(0.1).sleep();
   }
-  if (!manager_gone) {
-    nodelet::NodeletUnload unload;
-    unload.request.name = name;
-    ros::ServiceClient unload_client =
-        nh.serviceClient<nodelet::NodeletUnload>(manager + "/unload_nodelet");
-    if (!unload_client.call(unload) || !unload.response.success) {
-      ROS_WARN("%s: could not unload from %s", name.c_str(), manager.c_str());
-    }
-    bond.breakBond();
-  }
+  if (!manager_gone) unloadFrom(nh, manager, name);
   ros::shutdown();
   return 0;
 }

@@ -17,11 +17,11 @@ namespace {
 
 constexpr double kTimeout = 20.0;  // s of wall time for a respawn: manager, respawn_delay, load
 
-/// The pid of the process registered as `manager`, or -1 (not registered or not answering).
-int managerPid(const std::string& manager) {
+/// The pid of the process registered as `node`, or -1 (not registered or not answering).
+int nodePid(const std::string& node) {
   XmlRpc::XmlRpcValue args, result, payload;
   args[0] = ros::this_node::getName();
-  args[1] = manager;
+  args[1] = node;
   if (!ros::master::execute("lookupNode", args, result, payload, false)) return -1;
   std::string host;
   uint32_t port = 0;
@@ -31,6 +31,10 @@ int managerPid(const std::string& manager) {
   pid_args[0] = ros::this_node::getName();
   if (!client.execute("getPid", pid_args, pid_result) || pid_result.size() != 3) return -1;
   return static_cast<int>(pid_result[2]);
+}
+
+int managerPid(const std::string& manager) {
+  return nodePid(manager);
 }
 
 bool holdsAll(const std::string& manager, const std::vector<std::string>& nodelets,
@@ -79,6 +83,25 @@ TEST(NodeletLoader, EveryNodeletFollowsARestartedManager) {
   int pid = waitForAll(manager, nodelets, -1, &listed);
   ASSERT_GT(pid, 0) << "the first manager never held " << joined(nodelets) << "; listed "
                     << joined(listed);
+  // A loader killed (SIGKILL) leaves its nodelet loaded (no bond); the respawned one must
+  // unload it and load it again: its new process then stays up, and the manager holds it.
+  const std::string victim = nodelets.front();
+  const int loader_pid = nodePid(victim);
+  ASSERT_GT(loader_pid, 0) << victim;
+  ASSERT_EQ(::kill(loader_pid, SIGKILL), 0);
+  int new_loader = -1;
+  for (int i = 0; i < 100 && (new_loader <= 0 || new_loader == loader_pid); ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    new_loader = nodePid(victim);
+  }
+  ASSERT_GT(new_loader, 0) << "no new loader for " << victim;
+  ASSERT_NE(new_loader, loader_pid);
+  std::this_thread::sleep_for(std::chrono::seconds(3));
+  EXPECT_EQ(nodePid(victim), new_loader) << "the respawned loader did not stay up (load failed?)";
+  listed.clear();
+  EXPECT_TRUE(holdsAll(manager, nodelets, &listed)) << joined(listed);
+  EXPECT_EQ(managerPid(manager), pid) << "the manager must not have restarted";
+
   for (const int sig : {SIGINT, SIGKILL, SIGINT}) {
     ASSERT_EQ(::kill(pid, sig), 0);
     listed.clear();
