@@ -143,10 +143,20 @@ def wait_for_admittance_stack(mav, hold_position, recorder, recorder_topic):
     return trajectory_pub, hold_pub
 
 
+def nodelet_loader():
+    """The path of pfc_nodelet_loader (a `nodelet load` without the bond, docs/faults.md)."""
+    import roslib.packages
+    found = roslib.packages.find_node("passive_force_control", "pfc_nodelet_loader")
+    if not found:
+        raise RuntimeError("pfc_nodelet_loader not found: is the package built and sourced?")
+    return found[0]
+
+
 def start_world(manager, name):
-    """Loads the MujocoWorld nodelet `name` (private parameters set by the launch file)."""
-    return subprocess.Popen(["/usr/lib/nodelet/nodelet", "load",
-                             "passive_force_control/MujocoWorld", manager, "__name:=" + name])
+    """Loads the MujocoWorld nodelet `name` (private parameters set by the launch file) with
+    pfc_nodelet_loader: no bond whose heartbeat timeout could unload the world mid-run."""
+    return subprocess.Popen([nodelet_loader(), "passive_force_control/MujocoWorld", manager,
+                             "__name:=" + name])
 
 
 def start_world_from_params(tag):
