@@ -15,7 +15,7 @@ pfc_add_gtest(test_admittance
   SOURCES test/admittance/test_admittance_axis.cpp test/admittance/test_admittance_fsm.cpp
           test/admittance/test_admittance_parameters.cpp
           test/admittance/test_admittance_desired_trajectory.cpp
-          test/admittance/test_admittance_runner.cpp
+          test/admittance/test_admittance_runner.cpp test/admittance/test_admittance_resume.cpp
   LIBRARIES pfc_admittance)
 
 pfc_add_benchmark(bench_admittance SOURCES benchmarks/bench_admittance.cpp

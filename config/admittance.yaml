@@ -13,6 +13,10 @@ admittance:
   horizontal_gate: true          # one gate on |(F_x, F_y)| (x thresholds): pulls keep their direction
   max_translational_speed: 1.0   # m/s, norm of the x, y, z reference rate
   max_reference_lead: 0.3        # m, the reference never runs further ahead of the vehicle
+  # A restarted stack (its manager respawned, the ROS master alive) resumes the offset its
+  # predecessor calibrated in this run (~calibration on the parameter server) if it starts
+  # airborne, instead of calibrating again under whatever load hangs on it then (docs/admittance.md).
+  resume_calibration: true
   axes:
     # k = 0: under a constant force the reference moves at F / c. c = 2 N s/m lets the slave
     # keep up with a master flying 0.25 m/s at 0.5 N, i.e. its wire ~15 deg off vertical under

@@ -89,6 +89,7 @@ const AdmittanceOutput& AdmittanceController::step(const Eigen::Vector4d& raw_wr
       break;
     case AdmittanceTransition::kCalibrationStarted:
     case AdmittanceTransition::kEngaged:
+    case AdmittanceTransition::kResumed:
       stopAxes();  // engaged starts at rest, with fresh gates
       break;
     default:
@@ -96,7 +97,8 @@ const AdmittanceOutput& AdmittanceController::step(const Eigen::Vector4d& raw_wr
   }
 
   if (fsm_.state() == AdmittanceState::kEngaged &&
-      event.transition != AdmittanceTransition::kEngaged) {
+      event.transition != AdmittanceTransition::kEngaged &&
+      event.transition != AdmittanceTransition::kResumed) {
     const Eigen::Vector4d& f = fsm_.correctedWrench();
     Eigen::Vector3d before;
     for (int i = 0; i < 3; ++i) before[i] = axes_[i].offset();
@@ -120,6 +122,7 @@ const AdmittanceOutput& AdmittanceController::step(const Eigen::Vector4d& raw_wr
     limitReferenceLead(desired, vehicle);
   }
   output_.transition = event.transition;
+  output_.resume = event.resume;
   fillOutput(desired);
   return output_;
 }
@@ -199,6 +202,11 @@ AdmittanceCommandResult AdmittanceController::recalibrate() {
   const AdmittanceCommandResult r = fsm_.recalibrate();
   if (r.success) stopAxes();
   return r;
+}
+
+AdmittanceResumeResult AdmittanceController::resume(const AdmittanceStoredCalibration& stored,
+                                                    const std::string& current_run_id) {
+  return fsm_.resume(stored, current_run_id, parameters_.resume_calibration);
 }
 
 AdmittanceCommandResult AdmittanceController::reset(const AdmittancePose& desired) {

@@ -41,6 +41,38 @@ const char* toString(AdmittanceTransition transition) {
       return "collision detected: safe reference";
     case AdmittanceTransition::kReset:
       return "reset after collision";
+    case AdmittanceTransition::kResumed:
+      return "engaged (stored calibration resumed)";
+  }
+  return "unknown";
+}
+
+const char* toString(AdmittanceResumeResult result) {
+  switch (result) {
+    case AdmittanceResumeResult::kNone:
+      return "none";
+    case AdmittanceResumeResult::kPending:
+      return "accepted, airborne check for T_landing";
+    case AdmittanceResumeResult::kResumed:
+      return "resumed";
+    case AdmittanceResumeResult::kDisabled:
+      return "resume_calibration is off";
+    case AdmittanceResumeResult::kMissing:
+      return "no stored calibration";
+    case AdmittanceResumeResult::kWrongLength:
+      return "stored offset is not [F_x, F_y, F_z, tau_z]";
+    case AdmittanceResumeResult::kNotFinite:
+      return "stored offset or time is not a finite number";
+    case AdmittanceResumeResult::kOutOfLimits:
+      return "stored offset out of the FSM's limits (|F| < collision threshold, F_z <= F_bar)";
+    case AdmittanceResumeResult::kNoRunId:
+      return "no /run_id: the stored entry cannot be matched to this run";
+    case AdmittanceResumeResult::kOtherRun:
+      return "stored in another run (/run_id differs)";
+    case AdmittanceResumeResult::kOnGround:
+      return "on the ground (F_z above F_bar at the start)";
+    case AdmittanceResumeResult::kNotIdle:
+      return "not idle (a command came first)";
   }
   return "unknown";
 }
@@ -78,6 +110,21 @@ AdmittanceFsmEvent AdmittanceFsm::step(const Eigen::Vector4d& raw_wrench, bool h
 
   switch (state_) {
     case AdmittanceState::kIdle: {
+      if (resume_pending_) {
+        // Airborne check on the stored offset (F_bar even if landing detection is off: the
+        // threshold is the FSM's one notion of standing on the ground).
+        if (raw_wrench[kAxisZ] - resume_bias_[kAxisZ] > landing_.force_threshold) {
+          resume_pending_ = false;
+          event.resume = AdmittanceResumeResult::kOnGround;
+        } else if (++resume_steps_ >= landing_steps_required_) {
+          resume_pending_ = false;
+          bias_ = resume_bias_;
+          corrected_ = raw_wrench - bias_;
+          enter(AdmittanceState::kEngaged, AdmittanceTransition::kResumed, &event);
+          event.resume = AdmittanceResumeResult::kResumed;
+        }
+        break;  // no automatic engagement while the resume is pending
+      }
       const bool hover = hovering && !pushed_up;
       hover_steps_ = hover ? hover_steps_ + 1 : 0;
       if (auto_engage_armed_ && hover && hover_steps_ >= hover_steps_required_) {
@@ -122,7 +169,36 @@ AdmittanceFsmEvent AdmittanceFsm::step(const Eigen::Vector4d& raw_wrench, bool h
   return event;
 }
 
+bool AdmittanceFsm::offsetWithinLimits(const Eigen::Vector4d& offset) const {
+  // A calibration averages raw estimates of steps that triggered neither a collision (|F| >
+  // F_collision) nor, in the automatic start, the ground check (F_z > F_bar).
+  return offset.allFinite() && offset.head<3>().norm() < collision_.force_threshold &&
+         offset[kAxisZ] <= landing_.force_threshold;
+}
+
+AdmittanceResumeResult AdmittanceFsm::resume(const AdmittanceStoredCalibration& stored,
+                                             const std::string& current_run_id, bool enabled) {
+  if (!enabled) return AdmittanceResumeResult::kDisabled;
+  if (state_ != AdmittanceState::kIdle || resume_pending_) return AdmittanceResumeResult::kNotIdle;
+  if (stored.offset.size() != static_cast<std::size_t>(kAdmittanceAxisCount)) {
+    return AdmittanceResumeResult::kWrongLength;
+  }
+  const Eigen::Vector4d offset(stored.offset[0], stored.offset[1], stored.offset[2],
+                               stored.offset[3]);
+  if (!offset.allFinite() || !std::isfinite(stored.time)) {
+    return AdmittanceResumeResult::kNotFinite;
+  }
+  if (!offsetWithinLimits(offset)) return AdmittanceResumeResult::kOutOfLimits;
+  if (current_run_id.empty()) return AdmittanceResumeResult::kNoRunId;
+  if (stored.run_id != current_run_id) return AdmittanceResumeResult::kOtherRun;
+  resume_pending_ = true;
+  resume_bias_ = offset;
+  resume_steps_ = 0;
+  return AdmittanceResumeResult::kPending;
+}
+
 AdmittanceCommandResult AdmittanceFsm::engage() {
+  resume_pending_ = false;  // an operator's command wins over a pending resume
   auto_engage_armed_ = calibration_.auto_engage;
   switch (state_) {
     case AdmittanceState::kIdle:
@@ -140,6 +216,7 @@ AdmittanceCommandResult AdmittanceFsm::engage() {
 }
 
 AdmittanceCommandResult AdmittanceFsm::disengage() {
+  resume_pending_ = false;
   auto_engage_armed_ = false;  // a pilot's disengage is not undone by the automatic engagement
   switch (state_) {
     case AdmittanceState::kIdle:
@@ -156,6 +233,7 @@ AdmittanceCommandResult AdmittanceFsm::disengage() {
 
 AdmittanceCommandResult AdmittanceFsm::recalibrate() {
   if (state_ == AdmittanceState::kCollision) return {false, "in collision mode: reset first"};
+  resume_pending_ = false;
   startCalibration();
   enter(AdmittanceState::kCalibrating, AdmittanceTransition::kCalibrationStarted, nullptr);
   return {true, "recalibrating, engaged after T_avg"};

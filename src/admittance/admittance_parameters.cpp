@@ -140,6 +140,7 @@ AdmittanceParameters AdmittanceParameters::fromYaml(const ParameterReader& root)
   p.max_translational_speed = r.number("max_translational_speed", p.max_translational_speed);
   p.max_reference_lead = r.number("max_reference_lead", p.max_reference_lead);
   p.horizontal_gate = r.boolean("horizontal_gate", p.horizontal_gate);
+  p.resume_calibration = r.boolean("resume_calibration", p.resume_calibration);
   p.validate();
   return p;
 }

@@ -140,6 +140,14 @@ AdmittanceWrenchOutcome AdmittanceRunner::addWrench(double stamp, const Eigen::V
   const AdmittanceVehicleState vehicle = vehicleAt(stamp);
   for (int i = 0; i < steps; ++i) {
     const AdmittanceOutput& step = controller_.step(wrench, desired, vehicle);
+    if (step.resume == AdmittanceResumeResult::kOnGround) {
+      const AdmittanceFsm& fsm = controller_.fsm();
+      out.log.add(AdmittanceLogKind::kTransition, AdmittanceLogSeverity::kWarning, false,
+                  "stored calibration of t = %.2f s not resumed: on the ground (F_z - offset = "
+                  "%.2f N > %.1f N); calibrating anew once hovering",
+                  resume_time_, wrench[kAxisZ] - fsm.resumeOffset()[kAxisZ],
+                  parameters().landing.force_threshold);
+    }
     if (step.transition == AdmittanceTransition::kNone) continue;
     if (out.transition_count < AdmittanceWrenchOutcome::kMaxTransitions) {
       out.transitions[out.transition_count++] = step.transition;
@@ -284,6 +292,34 @@ AdmittanceVehicleState AdmittanceRunner::vehicleAt(double stamp) const {
   return v;
 }
 
+AdmittanceResumeOutcome AdmittanceRunner::resume(const AdmittanceStoredCalibration* stored,
+                                                 const std::string& current_run_id) {
+  AdmittanceResumeOutcome out;
+  out.result = stored == nullptr
+                   ? (parameters().resume_calibration ? AdmittanceResumeResult::kMissing
+                                                      : AdmittanceResumeResult::kDisabled)
+                   : controller_.resume(*stored, current_run_id);
+  AdmittanceLog log;
+  if (out.result == AdmittanceResumeResult::kPending) {
+    resume_time_ = stored->time;
+    const Eigen::Vector4d& b = controller_.fsm().resumeOffset();
+    log.add(AdmittanceLogKind::kTransition, AdmittanceLogSeverity::kInfo, false,
+            "stored calibration of t = %.2f s (offset [%.3f %.3f %.3f N, %.3f N m]) accepted: "
+            "resumed after %.2f s without a ground reaction",
+            stored->time, b[0], b[1], b[2], b[3], parameters().landing.duration);
+  } else {
+    // Nothing stored, or off: the ordinary start. A bad or foreign entry: say so.
+    const bool ordinary = out.result == AdmittanceResumeResult::kMissing ||
+                          out.result == AdmittanceResumeResult::kDisabled;
+    log.add(AdmittanceLogKind::kTransition,
+            ordinary ? AdmittanceLogSeverity::kInfo : AdmittanceLogSeverity::kWarning, false,
+            "stored calibration not resumed: %s; calibrating anew once hovering",
+            toString(out.result));
+  }
+  out.log = log.lines[0];
+  return out;
+}
+
 AdmittanceCommandResult AdmittanceRunner::command(AdmittanceCommand command, double now) {
   switch (command) {
     case AdmittanceCommand::kEngage:
@@ -314,6 +350,12 @@ void AdmittanceRunner::logTransition(AdmittanceTransition t, AdmittanceLog* log)
     log->add(kKind, AdmittanceLogSeverity::kWarning, false,
              "landing detected (F_z > %.1f N for %.2f s): disengaged", p.landing.force_threshold,
              p.landing.duration);
+  } else if (t == AdmittanceTransition::kResumed) {
+    const Eigen::Vector4d& b = fsm.bias();
+    log->add(kKind, AdmittanceLogSeverity::kInfo, false,
+             "resumed the calibration of t = %.2f s: engaged, wrench offset [%.3f %.3f %.3f N, "
+             "%.3f N m]",
+             resume_time_, b[0], b[1], b[2], b[3]);
   } else if (t == AdmittanceTransition::kEngaged) {
     const Eigen::Vector4d& b = fsm.bias();
     log->add(kKind, AdmittanceLogSeverity::kInfo, false,

@@ -4,6 +4,9 @@
 // ~reset. The logic is in the core (the wrench step: admittance_step.h); this file publishes,
 // logs, diagnoses. With ~chain_lockstep every estimator step (force_estimator_status stamped k)
 // gets exactly one reference stamped k; the stale hold runs on those stamps (docs/bridge.md).
+// Every completed offset calibration is kept on the parameter server (~calibration: offset,
+// run_id, time), which outlives a restarted stack: a respawned nodelet offers it to the core,
+// which resumes it if it is sound, of this run and the vehicle is airborne (docs/admittance.md).
 #include <geometry_msgs/PoseStamped.h>
 #include <geometry_msgs/WrenchStamped.h>
 #include <nav_msgs/Odometry.h>
@@ -14,6 +17,7 @@
 
 #include <array>
 #include <boost/make_shared.hpp>
+#include <cmath>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -69,6 +73,7 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
       pnh.getParam("stale_timeout", parameters.stale_timeout);
       pnh.getParam("chain_lockstep", chain_lockstep_);
       pnh.getParam("wait_for_desired", wait_for_desired_);
+      pnh.getParam("resume_calibration", parameters.resume_calibration);
       parameters.validate();
     } catch (const ParameterError& e) {
       const std::string why = std::string(e.what()) + " (in " + source + ")";
@@ -78,6 +83,7 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
     }
     runner_ = std::make_unique<admittance::AdmittanceRunner>(parameters);
     step_ = std::make_unique<AdmittanceStep>(runner_.get(), world_frame_, chain_lockstep_);
+    offerStoredCalibration(pnh);
 
     reference_pub_ = nh.advertise<geometry_msgs::PoseStamped>("reference", 10);
     status_pub_ = nh.advertise<AdmittanceStatus>("status", 10);
@@ -115,8 +121,75 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
     const AdmittanceWrenchStep out =
         step_->onWrench(*msg, chain_lockstep_ ? 0.0 : ros::Time::now().toSec(), ref.get());
     log(out.outcome.log);
+    keepCalibration(out.outcome, msg->header.stamp);
     if (out.reference) publish(ref);
     if (out.reference) answered_ = msg->header.stamp;
+  }
+
+  // The predecessor's calibration (a restarted stack: the parameter server outlived it), read
+  // as untrusted values: a non-number becomes NaN, a missing key an empty or NaN field, and
+  // the core refuses them.
+  void offerStoredCalibration(ros::NodeHandle& pnh) {
+    ros::param::get("/run_id", run_id_);
+    XmlRpc::XmlRpcValue entry;
+    admittance::AdmittanceStoredCalibration stored;
+    calibration_stored_ = pnh.getParam(kCalibrationParam, entry);
+    if (calibration_stored_ && entry.getType() == XmlRpc::XmlRpcValue::TypeStruct) {
+      if (entry.hasMember("offset") &&
+          entry["offset"].getType() == XmlRpc::XmlRpcValue::TypeArray) {
+        for (int i = 0; i < entry["offset"].size(); ++i)
+          stored.offset.push_back(number(entry["offset"][i]));
+      }
+      if (entry.hasMember("run_id") &&
+          entry["run_id"].getType() == XmlRpc::XmlRpcValue::TypeString) {
+        stored.run_id = static_cast<std::string>(entry["run_id"]);
+      }
+      stored.time = entry.hasMember("time") ? number(entry["time"]) : std::nan("");
+    }
+    log(runner_->resume(calibration_stored_ ? &stored : nullptr, run_id_).log);
+  }
+
+  static double number(XmlRpc::XmlRpcValue& v) {
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeDouble) return static_cast<double>(v);
+    if (v.getType() == XmlRpc::XmlRpcValue::TypeInt) return static_cast<int>(v);
+    return std::nan("");
+  }
+
+  // The calibration in use is on the parameter server: stored when one completes, removed when
+  // the FSM stops using it (landed, collision; ~disengage and ~recalibrate in onCommand), so a
+  // restart resumes only what was in use. One XML-RPC call per such event (not per step).
+  void keepCalibration(const admittance::AdmittanceWrenchOutcome& o, const ros::Time& stamp) {
+    for (int i = 0; i < o.transition_count; ++i) {
+      const admittance::AdmittanceTransition t = o.transitions[i];
+      if (t == admittance::AdmittanceTransition::kEngaged) {
+        storeCalibration(stamp);
+      } else if (t == admittance::AdmittanceTransition::kLanded ||
+                 t == admittance::AdmittanceTransition::kCollision) {
+        forgetCalibration(admittance::toString(t));
+      }
+    }
+  }
+
+  void storeCalibration(const ros::Time& stamp) {
+    const Eigen::Vector4d& b = runner_->controller().fsm().bias();
+    XmlRpc::XmlRpcValue entry, offset;
+    offset.setSize(admittance::kAdmittanceAxisCount);
+    for (int i = 0; i < admittance::kAdmittanceAxisCount; ++i) offset[i] = b[i];
+    entry["offset"] = offset;
+    entry["run_id"] = run_id_;
+    entry["time"] = stamp.toSec();
+    getPrivateNodeHandle().setParam(kCalibrationParam, entry);  // one call: never half written
+    calibration_stored_ = true;
+    NODELET_INFO("AdmittanceController %s: calibration of t = %.2f s stored in ~%s (run %s)",
+                 mav_.c_str(), stamp.toSec(), kCalibrationParam, run_id_.c_str());
+  }
+
+  void forgetCalibration(const char* why) {
+    if (!calibration_stored_) return;
+    getPrivateNodeHandle().deleteParam(kCalibrationParam);
+    calibration_stored_ = false;
+    NODELET_INFO("AdmittanceController %s: stored calibration removed from ~%s (%s)", mav_.c_str(),
+                 kCalibrationParam, why);
   }
 
   // One estimator step (status stamped k, published after its wrench if there was one): the
@@ -254,6 +327,10 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
     const admittance::AdmittanceCommandResult r = runner_->command(command, now.toSec());
     res.success = r.success;
     res.message = r.message;
+    if (r.success && (command == admittance::AdmittanceCommand::kDisengage ||
+                      command == admittance::AdmittanceCommand::kRecalibrate)) {
+      forgetCalibration(admittance::toString(command));
+    }
     NODELET_INFO("AdmittanceController %s: ~%s: %s (%s)", mav_.c_str(),
                  admittance::toString(command), r.message,
                  admittance::toString(runner_->controller().fsm().state()));
@@ -283,6 +360,9 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
   std::unique_ptr<AdmittanceStep> step_;  // the chain's per-message work (conversion + core)
   bool chain_lockstep_ = false;
   bool wait_for_desired_ = false;  // chain: no reference before the first desired pose/trajectory
+  static constexpr const char* kCalibrationParam = "calibration";  // private: ~calibration
+  std::string run_id_;               // the master's /run_id (empty without one)
+  bool calibration_stored_ = false;  // ~calibration exists (stored here or by a predecessor)
   std::vector<support::TrajectorySample> samples_;  // conversion buffer, reused
   ros::Time pending_;                               // stamp of the newest estimator step
   ros::Time answered_;  // stamp of the newest reference published for a step

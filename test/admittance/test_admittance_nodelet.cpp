@@ -5,6 +5,8 @@
 #include <geometry_msgs/WrenchStamped.h>
 #include <gtest/gtest.h>
 #include <nav_msgs/Odometry.h>
+#include <nodelet/NodeletLoad.h>
+#include <nodelet/NodeletUnload.h>
 #include <ros/ros.h>
 #include <rosgraph_msgs/Clock.h>
 #include <std_srvs/Trigger.h>
@@ -171,6 +173,18 @@ TEST_F(AdmittanceNodeletTest, ReferenceMovesAsTheCoreSaysAndBadInputIsCounted) {
   ASSERT_EQ(core_->fsm().state(), admittance::AdmittanceState::kEngaged);
   ASSERT_TRUE(waitForStatus([](const AdmittanceStatus& s) { return s.state == s.ENGAGED; }));
   EXPECT_NEAR(last_status_->wrench_offset[0], 0.3, 1e-12);
+  // The completed calibration is on the parameter server, for a restarted stack.
+  {
+    XmlRpc::XmlRpcValue entry;
+    ASSERT_TRUE(ros::param::get("admittance_controller/calibration", entry));
+    ASSERT_EQ(entry["offset"].size(), 4);
+    for (int i = 0; i < 4; ++i)
+      EXPECT_NEAR(static_cast<double>(entry["offset"][i]), bias[i], 1e-12);
+    std::string run_id;
+    ASSERT_TRUE(ros::param::get("/run_id", run_id));
+    EXPECT_EQ(static_cast<std::string>(entry["run_id"]), run_id);
+    EXPECT_NEAR(static_cast<double>(entry["time"]), t_, 1e-6);  // the completing wrench's stamp
+  }
 
   // A pull in x and y: the reference moves exactly as the core computes.
   const Eigen::Vector4d pull = bias + Eigen::Vector4d(2.0, -1.5, 0.0, 0.3);
@@ -284,11 +298,76 @@ TEST_F(AdmittanceNodeletTest, ReferenceMovesAsTheCoreSaysAndBadInputIsCounted) {
   stepBoth(bias + Eigen::Vector4d(0.0, 30.0, 0.0, 0.0), vehicle);
   ASSERT_EQ(core_->fsm().state(), admittance::AdmittanceState::kCollision);
   ASSERT_TRUE(waitForStatus([](const AdmittanceStatus& s) { return s.state == s.COLLISION; }));
+  // No longer in use: a restart must not resume it (nor leave collision mode by it).
+  EXPECT_FALSE(ros::param::has("admittance_controller/calibration"));
   EXPECT_NEAR(references_[ros::Time(t_)]->pose.position.y, -1.9 + 0.8, 1e-9);
   EXPECT_TRUE(call("engage", false));  // refused in collision mode
   EXPECT_TRUE(call("reset"));
   ASSERT_TRUE(waitForStatus([](const AdmittanceStatus& s) { return s.state == s.IDLE; }));
   EXPECT_TRUE(call("disengage"));  // already idle: fine
+}
+
+// The stack restarted: the nodelet unloaded and loaded again in its manager, the parameter
+// server (and its ~calibration) kept. Airborne, it engages on the stored offset after
+// T_landing without calibrating; standing on the ground it calibrates anew.
+TEST_F(AdmittanceNodeletTest, RestartedNodeletResumesTheStoredCalibrationOnlyWhenAirborne) {
+  std::string run_id;
+  ASSERT_TRUE(ros::param::get("/run_id", run_id));
+  auto restart = [&](double offset_z) {
+    XmlRpc::XmlRpcValue entry, offset;
+    offset.setSize(4);
+    offset[0] = 0.2;
+    offset[1] = 0.0;
+    offset[2] = offset_z;
+    offset[3] = 0.0;
+    entry["offset"] = offset;
+    entry["run_id"] = run_id;
+    entry["time"] = 42.5;
+    ros::param::set("admittance_controller/calibration", entry);
+    nodelet::NodeletUnload unload;
+    unload.request.name = ros::this_node::getNamespace() + "/admittance_controller";
+    ASSERT_TRUE(ros::service::call("manager/unload_nodelet", unload));
+    ASSERT_TRUE(unload.response.success);
+    ASSERT_TRUE(waitFor([&] { return wrench_pub_.getNumSubscribers() == 0; }));
+    nodelet::NodeletLoad load;
+    load.request.name = unload.request.name;
+    load.request.type = "passive_force_control/AdmittanceController";
+    ASSERT_TRUE(ros::service::call("manager/load_nodelet", load));
+    ASSERT_TRUE(load.response.success);
+    ASSERT_TRUE(waitFor([&] {
+      return wrench_pub_.getNumSubscribers() > 0 && pose_pub_.getNumSubscribers() > 0 &&
+             status_sub_.getNumPublishers() > 0 && clock_pub_.getNumSubscribers() > 0;
+    }));
+    last_status_.reset();
+    publishDesired(desired_);
+  };
+  const int check = static_cast<int>(std::lround(parameters_.landing.duration / kDt));
+
+  ASSERT_NO_FATAL_FAILURE(restart(-1.35));
+  // The wire carries 1.9 N more than at the calibration: with the stored offset that is a force.
+  const Eigen::Vector4d loaded(0.2, 0.0, -3.25, 0.0);
+  for (int i = 0; i < check - 1; ++i) ASSERT_TRUE(stepNodelet(loaded));
+  ASSERT_TRUE(waitForStatus([](const AdmittanceStatus& s) { return s.state == s.IDLE; }));
+  ASSERT_TRUE(stepNodelet(loaded));
+  ASSERT_TRUE(waitForStatus([](const AdmittanceStatus& s) { return s.state == s.ENGAGED; }));
+  EXPECT_EQ(last_status_->last_transition, "engaged (stored calibration resumed)");
+  EXPECT_NEAR(last_status_->wrench_offset[2], -1.35, 1e-12);
+  EXPECT_NEAR(last_status_->wrench_offset[0], 0.2, 1e-12);
+  for (int i = 0; i < 50; ++i) ASSERT_TRUE(stepNodelet(loaded));
+  const auto ref = references_[ros::Time(t_)];
+  EXPECT_LT(ref->pose.position.z, desired_.position.z() - 0.02);      // complies to the load
+  EXPECT_TRUE(ros::param::has("admittance_controller/calibration"));  // still the one in use
+
+  // Restarted again, standing on its pad (the ground carries the weight): calibrates anew.
+  ASSERT_NO_FATAL_FAILURE(restart(-1.35));
+  for (int i = 0; i < check + 10; ++i) ASSERT_TRUE(stepNodelet(Eigen::Vector4d(0, 0, 15.0, 0)));
+  ASSERT_TRUE(waitForStatus([](const AdmittanceStatus& s) { return s.state == s.IDLE; }));
+  EXPECT_EQ(last_status_->wrench_offset[2], 0.0);
+  ASSERT_TRUE(call("engage"));  // and the ordinary calibration runs
+  for (int i = 0; i < 60; ++i) ASSERT_TRUE(stepNodelet(Eigen::Vector4d(0, 0, -0.5, 0)));
+  ASSERT_TRUE(waitForStatus([](const AdmittanceStatus& s) { return s.state == s.ENGAGED; }));
+  EXPECT_EQ(last_status_->last_transition, "engaged (offset calibrated)");
+  EXPECT_NEAR(last_status_->wrench_offset[2], -0.5, 1e-12);
 }
 
 }  // namespace

@@ -166,3 +166,16 @@ TEST(AdmittanceParameters, OdometryTimeoutIsValidatedAndDefaultsToHalfASecond) {
   root["admittance"].remove("odometry_timeout");
   EXPECT_EQ(AdmittanceParameters::fromYaml(ParameterReader(root)).odometry_timeout, 0.5);
 }
+
+TEST(AdmittanceParameters, ResumeCalibrationIsABooleanOnByDefault) {
+  EXPECT_TRUE(role("slave").resume_calibration);  // in the base, so every role has it
+  EXPECT_TRUE(role("master").resume_calibration);
+  YAML::Node root = YAML::LoadFile(kSlave);
+  ASSERT_TRUE(root["admittance"]["resume_calibration"].IsDefined()) << "the base holds the key";
+  root["admittance"]["resume_calibration"] = false;
+  EXPECT_FALSE(AdmittanceParameters::fromYaml(ParameterReader(root)).resume_calibration);
+  root["admittance"].remove("resume_calibration");
+  EXPECT_TRUE(AdmittanceParameters::fromYaml(ParameterReader(root)).resume_calibration);
+  expectKeyError("resume_calibration", [](YAML::Node& a) { a["resume_calibration"] = "maybe"; });
+  expectKeyError("resume_calibration", [](YAML::Node& a) { a["resume_calibration"] = 2.5; });
+}

@@ -30,12 +30,13 @@ struct AdmittanceOutput {
   AdmittancePose reference;
   AdmittanceState state = AdmittanceState::kIdle;
   AdmittanceTransition transition = AdmittanceTransition::kNone;
-  Eigen::Vector4d offset = Eigen::Vector4d::Zero();            // e = Lambda_r - Lambda_d
-  Eigen::Vector4d offset_rate = Eigen::Vector4d::Zero();       // e'
-  Eigen::Vector4d corrected_wrench = Eigen::Vector4d::Zero();  // estimate - calibrated offset
-  Eigen::Vector4d admitted_wrench = Eigen::Vector4d::Zero();   // what the axes integrated
-  std::array<bool, kAdmittanceAxisCount> axis_active{};        // above the hysteresis gate
-  std::array<bool, kAdmittanceAxisCount> axis_limited{};       // a safety limit acted
+  AdmittanceResumeResult resume = AdmittanceResumeResult::kNone;  // a pending resume decided
+  Eigen::Vector4d offset = Eigen::Vector4d::Zero();               // e = Lambda_r - Lambda_d
+  Eigen::Vector4d offset_rate = Eigen::Vector4d::Zero();          // e'
+  Eigen::Vector4d corrected_wrench = Eigen::Vector4d::Zero();     // estimate - calibrated offset
+  Eigen::Vector4d admitted_wrench = Eigen::Vector4d::Zero();      // what the axes integrated
+  std::array<bool, kAdmittanceAxisCount> axis_active{};           // above the hysteresis gate
+  std::array<bool, kAdmittanceAxisCount> axis_limited{};          // a safety limit acted
 };
 
 /// Paper V: the FSM plus four independent admittance axes around a desired pose. The reference
@@ -64,6 +65,9 @@ class AdmittanceController {
   AdmittanceCommandResult recalibrate();
   /// Leaves collision mode; the offset is set so that the reference stays at the safe point.
   AdmittanceCommandResult reset(const AdmittancePose& desired);
+  /// A stored calibration (AdmittanceFsm::resume; resume_calibration of the parameters).
+  AdmittanceResumeResult resume(const AdmittanceStoredCalibration& stored,
+                                const std::string& current_run_id);
 
   const AdmittanceFsm& fsm() const { return fsm_; }
   const AdmittanceAxis& axis(int i) const { return axes_[i]; }

@@ -2,6 +2,8 @@
 
 #include <Eigen/Core>
 #include <cstdint>
+#include <string>
+#include <vector>
 
 #include "passive_force_control/admittance/admittance_parameters.h"
 
@@ -24,7 +26,34 @@ enum class AdmittanceTransition : std::uint8_t {
   kDisengaged,          // calibrating/engaged -> idle (disengage command)
   kCollision,           // calibrating/engaged -> collision (|F| > collision threshold)
   kReset,               // collision -> idle (reset command)
+  kResumed,             // idle -> engaged (a stored calibration resumed after a restart)
 };
+
+/// An offset calibration an earlier instance of this controller completed and stored (the
+/// nodelet keeps it on the parameter server, which outlives a restarted stack). Untrusted: the
+/// values are checked by AdmittanceFsm::resume before use.
+struct AdmittanceStoredCalibration {
+  std::vector<double> offset;  // [F_x, F_y, F_z, tau_z] as stored (any length: checked)
+  std::string run_id;          // the ROS master's /run_id when it was stored
+  double time = 0.0;           // when the calibration completed [s, sim time]
+};
+
+/// What became of a stored calibration (AdmittanceFsm::resume and the steps after it).
+enum class AdmittanceResumeResult : std::uint8_t {
+  kNone = 0,     // nothing offered (or still pending: see AdmittanceFsm::resumePending)
+  kPending,      // accepted: the airborne check runs for the first T_landing of steps
+  kResumed,      // airborne: engaged on the stored offset
+  kDisabled,     // resume_calibration is false
+  kMissing,      // nothing stored
+  kWrongLength,  // the offset is not [F_x, F_y, F_z, tau_z]
+  kNotFinite,    // NaN/Inf (or not a number) in the offset, or its time
+  kOutOfLimits,  // an offset no calibration of this FSM could have produced (see resume)
+  kNoRunId,      // the current run has no id: a stored entry cannot be matched to it
+  kOtherRun,     // stored in another run (another ROS master)
+  kOnGround,     // F_z less the stored offset above F_bar in the first T_landing: on the ground
+  kNotIdle,      // the FSM is not idle (a command came first), or a command cancelled it
+};
+const char* toString(AdmittanceResumeResult result);
 
 const char* toString(AdmittanceState state);
 const char* toString(AdmittanceTransition transition);
@@ -41,6 +70,8 @@ struct AdmittanceFsmEvent {
   /// F_z just rose above F_bar: the controller snapshots its offset so that a confirmed landing
   /// can undo what the ground reaction did to the reference during T_landing.
   bool landing_window_opened = false;
+  /// kResumed or kOnGround in the step that decided a pending resume, else kNone.
+  AdmittanceResumeResult resume = AdmittanceResumeResult::kNone;
 };
 
 /// The finite state machine alone: it decides from the raw wrench estimate [F_x, F_y, F_z,
@@ -54,6 +85,7 @@ struct AdmittanceFsmEvent {
 ///   calibrating | engaged --|F - offset| > F_collision--> collision
 ///   collision --reset--> idle
 ///   idle | engaged --recalibrate--> calibrating
+///   idle --resume (a stored offset), T_landing without a ground reaction--> engaged
 class AdmittanceFsm {
  public:
   explicit AdmittanceFsm(const AdmittanceParameters& parameters);
@@ -66,6 +98,26 @@ class AdmittanceFsm {
   AdmittanceCommandResult disengage();
   AdmittanceCommandResult recalibrate();
   AdmittanceCommandResult reset();
+
+  /// A restarted stack's resume of the offset its predecessor calibrated in this run, instead
+  /// of calibrating again under whatever load hangs on the vehicle now. Accepted (kPending)
+  /// only while idle, with `enabled`, a stored entry of four finite values within the FSM's own
+  /// limits (|F| below the collision threshold, F_z at most F_bar: what a calibration that
+  /// triggered neither could average; tau_z finite) and `stored.run_id` equal to the non-empty
+  /// `current_run_id`. Then the FSM decides by its own notion of landed: if F_z less the stored
+  /// offset stays at or below F_bar for the first T_landing of steps, it is airborne and engages
+  /// on the stored offset (kResumed, axes at rest); one step above F_bar means it stands on the
+  /// ground and the resume is dropped (kOnGround): it calibrates anew as at any start. While
+  /// pending it stays idle (the reference is the desired pose) and does not auto-engage; a
+  /// command (engage, disengage, recalibrate) cancels it. Not on the hot path (allocates
+  /// nothing, but reads a vector and a string once).
+  AdmittanceResumeResult resume(const AdmittanceStoredCalibration& stored,
+                                const std::string& current_run_id, bool enabled);
+  bool resumePending() const { return resume_pending_; }
+  /// The offset a pending resume would engage on.
+  const Eigen::Vector4d& resumeOffset() const { return resume_bias_; }
+  /// The limits a stored offset must meet (see resume).
+  bool offsetWithinLimits(const Eigen::Vector4d& offset) const;
 
   AdmittanceState state() const { return state_; }
   /// Wrench offset subtracted from the estimate (zero until the first calibration completes).
@@ -110,6 +162,9 @@ class AdmittanceFsm {
   int calibration_samples_ = 0;
   int landing_steps_ = 0;
   int hover_steps_ = 0;
+  bool resume_pending_ = false;
+  Eigen::Vector4d resume_bias_ = Eigen::Vector4d::Zero();
+  int resume_steps_ = 0;  // steps of the airborne check so far
 };
 
 }  // namespace passive_force_control::admittance

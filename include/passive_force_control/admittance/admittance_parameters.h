@@ -84,6 +84,10 @@ struct AdmittanceParameters {
   /// whole, instead of the weaker axis closing first and turning the reference toward the
   /// dominant one.
   bool horizontal_gate = false;
+  /// A restarted controller resumes the offset calibration its predecessor stored in the same
+  /// run, if the vehicle is airborne (AdmittanceFsm::resume; the nodelet keeps the entry on the
+  /// parameter server). false: every start calibrates anew.
+  bool resume_calibration = true;
 
   AdmittanceParameters();
 

@@ -93,6 +93,12 @@ struct AdmittanceWrenchOutcome {
   }
 };
 
+/// What offering a stored calibration did (AdmittanceRunner::resume).
+struct AdmittanceResumeOutcome {
+  AdmittanceResumeResult result = AdmittanceResumeResult::kNone;
+  AdmittanceLogLine log;  // which calibration (and from when) is pending, or why none
+};
+
 /// What one watchdog tick (one control period of the node's clock) did.
 struct AdmittanceTickOutcome {
   bool waiting = false;      // no wrench ever: idle, the reference is the desired pose
@@ -152,6 +158,12 @@ class AdmittanceRunner {
   /// answered with before the scenario sent a desired pose. Refused if not finite.
   void holdStartPose(const AdmittancePose& pose);
 
+  /// At start: the calibration a predecessor stored (nullptr: none), and the current run's id
+  /// (AdmittanceFsm::resume). The decision on the ground or airborne comes with the wrench
+  /// steps after it: their log says "resumed" or why not.
+  AdmittanceResumeOutcome resume(const AdmittanceStoredCalibration* stored,
+                                 const std::string& current_run_id);
+
   /// An operator command at `now`. kReset leaves collision mode around the desired pose at
   /// `now` (or the last reference without one).
   AdmittanceCommandResult command(AdmittanceCommand command, double now);
@@ -189,6 +201,7 @@ class AdmittanceRunner {
   double pending_time_ = 0.0;  // stamp time not yet turned into steps, in [-T/2, T/2)
   double last_wrench_arrival_ = 0.0;
   bool stale_ = false;
+  double resume_time_ = 0.0;  // when the calibration being resumed was made [s]
 };
 
 }  // namespace passive_force_control::admittance
