@@ -137,8 +137,9 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
     if (calibration_stored_ && entry.getType() == XmlRpc::XmlRpcValue::TypeStruct) {
       if (entry.hasMember("offset") &&
           entry["offset"].getType() == XmlRpc::XmlRpcValue::TypeArray) {
-        for (int i = 0; i < entry["offset"].size(); ++i)
+        for (int i = 0; i < entry["offset"].size(); ++i) {
           stored.offset.push_back(number(entry["offset"][i]));
+        }
       }
       if (entry.hasMember("run_id") &&
           entry["run_id"].getType() == XmlRpc::XmlRpcValue::TypeString) {

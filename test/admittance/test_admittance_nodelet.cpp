@@ -313,13 +313,14 @@ TEST_F(AdmittanceNodeletTest, ReferenceMovesAsTheCoreSaysAndBadInputIsCounted) {
 TEST_F(AdmittanceNodeletTest, RestartedNodeletResumesTheStoredCalibrationOnlyWhenAirborne) {
   std::string run_id;
   ASSERT_TRUE(ros::param::get("/run_id", run_id));
-  auto restart = [&](double offset_z) {
+  auto restart = [&](double offset_z, bool a_string_in_it = false) {
     XmlRpc::XmlRpcValue entry, offset;
     offset.setSize(4);
     offset[0] = 0.2;
     offset[1] = 0.0;
     offset[2] = offset_z;
     offset[3] = 0.0;
+    if (a_string_in_it) offset[1] = std::string("0.0");
     entry["offset"] = offset;
     entry["run_id"] = run_id;
     entry["time"] = 42.5;
@@ -358,10 +359,19 @@ TEST_F(AdmittanceNodeletTest, RestartedNodeletResumesTheStoredCalibrationOnlyWhe
   EXPECT_LT(ref->pose.position.z, desired_.position.z() - 0.02);      // complies to the load
   EXPECT_TRUE(ros::param::has("admittance_controller/calibration"));  // still the one in use
 
+  // An entry with a string among the numbers (the parameter server is untrusted): refused, idle.
+  ASSERT_NO_FATAL_FAILURE(restart(-1.35, true));
+  for (int i = 0; i < check + 10; ++i) ASSERT_TRUE(stepNodelet(loaded));
+  const auto idleNow = [&](const AdmittanceStatus& s) {
+    return s.header.stamp == ros::Time(t_) && s.state == s.IDLE;  // the last step's status
+  };
+  ASSERT_TRUE(waitForStatus(idleNow));
+  EXPECT_EQ(last_status_->wrench_offset[2], 0.0);
+
   // Restarted again, standing on its pad (the ground carries the weight): calibrates anew.
   ASSERT_NO_FATAL_FAILURE(restart(-1.35));
   for (int i = 0; i < check + 10; ++i) ASSERT_TRUE(stepNodelet(Eigen::Vector4d(0, 0, 15.0, 0)));
-  ASSERT_TRUE(waitForStatus([](const AdmittanceStatus& s) { return s.state == s.IDLE; }));
+  ASSERT_TRUE(waitForStatus(idleNow));
   EXPECT_EQ(last_status_->wrench_offset[2], 0.0);
   ASSERT_TRUE(call("engage"));  // and the ordinary calibration runs
   for (int i = 0; i < 60; ++i) ASSERT_TRUE(stepNodelet(Eigen::Vector4d(0, 0, -0.5, 0)));
