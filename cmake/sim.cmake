@@ -3,6 +3,7 @@ find_package(mujoco REQUIRED)
 
 add_library(pfc_sim
   src/sim/autopilot.cpp
+  src/sim/checkpoint_io.cpp
   src/sim/estimator_stand_in.cpp
   src/sim/fault_schedule.cpp
   src/sim/imu_attitude.cpp
@@ -11,6 +12,7 @@ add_library(pfc_sim
   src/sim/noise_source.cpp
   src/sim/rotor_forces.cpp
   src/sim/scene_generator.cpp
+  src/sim/world_checkpoint.cpp
   src/sim/world_config.cpp)
 # Include directories (include/, Eigen) come with pfc_model.
 target_link_libraries(pfc_sim PUBLIC pfc_model mujoco::mujoco)
@@ -20,7 +22,8 @@ install(TARGETS pfc_sim
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 pfc_add_gtest(test_sim
-  SOURCES test/sim/test_autopilot.cpp test/sim/test_bad_input.cpp test/sim/test_cross_check.cpp
+  SOURCES test/sim/test_autopilot.cpp test/sim/test_bad_input.cpp test/sim/test_checkpoint.cpp
+          test/sim/test_cross_check.cpp
           test/sim/test_determinism.cpp test/sim/test_faults.cpp test/sim/test_imperfections.cpp test/sim/test_stand_ins.cpp
           test/sim/test_transport_scene.cpp
           test/sim/test_world_physics.cpp

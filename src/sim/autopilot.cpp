@@ -5,6 +5,7 @@
 #include <cmath>
 
 #include "passive_force_control/model/quaternion_utils.h"
+#include "passive_force_control/sim/checkpoint_io.h"
 
 namespace passive_force_control::sim {
 
@@ -108,6 +109,38 @@ bool Autopilot::update(double time, const model::RigidBodyState& s) {
   const Eigen::Vector3d torque = j.cwiseProduct(alpha) + w.cross(j.cwiseProduct(w));
   setpoints_ = mix(model::RotorWrench(torque.x(), torque.y(), torque.z(), c.thrust));
   return entered_failsafe;
+}
+
+void Autopilot::save(CheckpointWriter& w) const {
+  w.section("autopilot");
+  w.pod(command_.roll);
+  w.pod(command_.pitch);
+  w.pod(command_.yaw_rate);
+  w.pod(command_.thrust);
+  w.pod(last_stamp_);
+  w.pod(failsafe_start_);
+  w.enumeration(mode_);
+  w.matrix(setpoints_);
+}
+
+void Autopilot::restore(CheckpointReader& r) {
+  r.section("autopilot");
+  AttitudeThrustCommand c;
+  c.roll = r.finite();
+  c.pitch = r.finite();
+  c.yaw_rate = r.finite();
+  c.thrust = r.finite();
+  const double last_stamp = r.finite();
+  const double failsafe_start = r.finite();
+  const auto mode = r.enumeration<AutopilotMode>(3);
+  model::RotorVector setpoints;
+  r.matrix(setpoints);
+  if (!setpoints.allFinite()) r.fail("non-finite rotor speed set point");
+  command_ = c;
+  last_stamp_ = last_stamp;
+  failsafe_start_ = failsafe_start;
+  mode_ = mode;
+  setpoints_ = setpoints;
 }
 
 }  // namespace passive_force_control::sim

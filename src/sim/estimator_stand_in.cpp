@@ -5,6 +5,7 @@
 #include <Eigen/Cholesky>
 
 #include "passive_force_control/model/quaternion_utils.h"
+#include "passive_force_control/sim/checkpoint_io.h"
 
 namespace passive_force_control::sim {
 
@@ -105,6 +106,76 @@ void EstimatorStandIn::sample(double dt) {
   estimate_.orientation =
       (yaw_drift * s.orientation * attitude_error * attitude_noise).normalized();
   estimate_.angular_velocity = s.angular_velocity + noise_.gaussian3(config_.rate_noise);
+}
+
+void EstimatorStandIn::save(CheckpointWriter& w) const {
+  w.section("estimator");
+  w.pod<std::uint64_t>(history_.size());
+  for (const Sample& s : history_) {
+    saveState(w, s.state);
+    w.pod(s.time);
+  }
+  w.pod<std::uint64_t>(newest_);
+  w.matrix(position_offset_);
+  w.pod(yaw_offset_);
+  w.matrix(position_error_);
+  w.matrix(velocity_error_);
+  w.matrix(attitude_error_);
+  w.pod(velocity_error_dt_);
+  w.matrix(velocity_error_transition_);
+  w.matrix(velocity_error_root_);
+  w.boolean(errors_started_);
+  w.pod(jumps_);
+  w.matrix(fault_offset_);
+  w.pod(estimate_.stamp);
+  w.matrix(estimate_.position);
+  w.matrix(estimate_.velocity);
+  w.quaternion(estimate_.orientation);
+  w.matrix(estimate_.angular_velocity);
+  noise_.save(w);
+}
+
+void EstimatorStandIn::restore(CheckpointReader& r) {
+  // Into a copy, assigned at the end: a refused checkpoint leaves this stand-in as it was.
+  r.section("estimator");
+  EstimatorStandIn x = *this;
+  const auto length = r.pod<std::uint64_t>();
+  if (length != history_.size()) {
+    r.fail("delay line of " + std::to_string(length) + " samples, this world's has " +
+           std::to_string(history_.size()) + " (another latency)");
+  }
+  for (Sample& s : x.history_) {
+    restoreState(r, s.state);
+    s.time = r.finite();
+  }
+  const auto newest = r.pod<std::uint64_t>();
+  if (newest >= history_.size()) r.fail("delay line index out of range");
+  x.newest_ = static_cast<std::size_t>(newest);
+  r.matrix(x.position_offset_);
+  x.yaw_offset_ = r.finite();
+  r.matrix(x.position_error_);
+  r.matrix(x.velocity_error_);
+  r.matrix(x.attitude_error_);
+  r.pod(x.velocity_error_dt_);  // NaN until the first discretisation
+  r.matrix(x.velocity_error_transition_);
+  r.matrix(x.velocity_error_root_);
+  x.errors_started_ = r.boolean();
+  r.pod(x.jumps_);
+  r.matrix(x.fault_offset_);
+  x.estimate_.stamp = r.finite();
+  r.matrix(x.estimate_.position);
+  r.matrix(x.estimate_.velocity);
+  r.quaternion(x.estimate_.orientation);
+  r.matrix(x.estimate_.angular_velocity);
+  const bool finite = x.position_offset_.allFinite() && x.position_error_.allFinite() &&
+                      x.velocity_error_.allFinite() && x.attitude_error_.allFinite() &&
+                      x.velocity_error_transition_.allFinite() &&
+                      x.velocity_error_root_.allFinite() && x.fault_offset_.allFinite() &&
+                      x.estimate_.position.allFinite() && x.estimate_.velocity.allFinite() &&
+                      x.estimate_.angular_velocity.allFinite() && !std::isinf(x.velocity_error_dt_);
+  if (!finite) r.fail("non-finite estimator state");
+  x.noise_.restore(r);
+  *this = std::move(x);
 }
 
 }  // namespace passive_force_control::sim

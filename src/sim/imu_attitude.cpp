@@ -3,6 +3,7 @@
 #include <cmath>
 
 #include "passive_force_control/model/quaternion_utils.h"
+#include "passive_force_control/sim/checkpoint_io.h"
 
 namespace passive_force_control::sim {
 
@@ -39,6 +40,27 @@ const model::RigidBodyState& ImuAttitude::update(const model::RigidBodyState& tr
   seen_.orientation = q;
   seen_.angular_velocity = gyro;
   return seen_;
+}
+
+void ImuAttitude::save(CheckpointWriter& w) const {
+  w.section("imu");
+  w.matrix(bias_);
+  saveState(w, seen_);
+  noise_.save(w);
+}
+
+void ImuAttitude::restore(CheckpointReader& r) {
+  r.section("imu");
+  Eigen::Vector3d bias;
+  r.matrix(bias);
+  if (!bias.allFinite()) r.fail("non-finite gyro bias");
+  model::RigidBodyState seen;
+  restoreState(r, seen);
+  NoiseSource noise = noise_;
+  noise.restore(r);
+  bias_ = bias;
+  seen_ = seen;
+  noise_ = noise;
 }
 
 }  // namespace passive_force_control::sim

@@ -13,11 +13,13 @@
 
 #include "passive_force_control/model/quaternion_utils.h"
 #include "passive_force_control/sim/autopilot.h"
+#include "passive_force_control/sim/checkpoint_io.h"
 #include "passive_force_control/sim/estimator_stand_in.h"
 #include "passive_force_control/sim/imu_attitude.h"
 #include "passive_force_control/sim/noise_source.h"
 #include "passive_force_control/sim/rotor_forces.h"
 #include "passive_force_control/sim/scene_generator.h"
+#include "passive_force_control/sim/world_checkpoint.h"
 
 namespace passive_force_control::sim {
 namespace {
@@ -172,6 +174,14 @@ class MujocoWorld::Impl {
   ContactSample contactOn(const Vehicle& v, double step_time) const;
   double wireTension(int tendon) const;
   void refreshOutputs(int steps_in_period);
+  void refreshTruth(int steps_in_period);
+  void forward();
+  std::uint64_t modelHash() const;
+  SceneFingerprint fingerprint() const;
+  void save(CheckpointWriter& w) const;
+  void restore(CheckpointReader& r);
+  void saveVehicle(CheckpointWriter& w, const Vehicle& v) const;
+  void restoreVehicle(CheckpointReader& r, Vehicle& v);
   void countWarnings();
   void checkDivergence();
 
@@ -195,6 +205,12 @@ class MujocoWorld::Impl {
   FaultSchedule faults_;
   std::vector<int> fault_targets_;  // per fault: vehicle index, or wire index (wire faults)
   std::vector<Snag> snags_;         // per fault (site -1 unless a wire_snag)
+  // The qpos and qacc_warmstart the last output forward pass (forward()) started from: it
+  // normalises the quaternions in qpos and writes its own qacc into the warm start, so a
+  // restore needs the ones before to redo that pass bit for bit.
+  std::vector<double> forward_qpos_;
+  std::vector<double> forward_warmstart_;
+  std::uint64_t model_hash_ = 0;  // of the model as constructed (fingerprint())
 };
 
 MujocoWorld::Impl::Impl(const WorldConfig& config) : config_(config) {
@@ -208,6 +224,7 @@ MujocoWorld::Impl::Impl(const WorldConfig& config) : config_(config) {
     setUpActors();
     setUpFaults();
     setInitialState();
+    model_hash_ = modelHash();
   } catch (...) {
     release();  // found by the world_config fuzzer: a scene refused after loading leaked it
     throw;
@@ -446,6 +463,8 @@ void MujocoWorld::Impl::loadSceneFile() {
   }
   data_ = mj_makeData(model_);
   if (!data_) throw MujocoError("scene '" + path + "': mj_makeData failed");
+  forward_qpos_.assign(static_cast<std::size_t>(model_->nq), 0.0);
+  forward_warmstart_.assign(static_cast<std::size_t>(model_->nv), 0.0);
 }
 
 void MujocoWorld::Impl::setUpVehicles() {
@@ -665,7 +684,7 @@ void MujocoWorld::Impl::setInitialState() {
   }
   applyActors(0.0, false);
   applyFaults(0.0);
-  mj_forward(model_, data_);
+  forward();
   truth_.vehicles.resize(vehicles_.size());
   for (std::size_t i = 0; i < vehicles_.size(); ++i) {
     truth_.vehicles[i].name = vehicles_[i].name;
@@ -978,8 +997,22 @@ void MujocoWorld::Impl::countWarnings() {
   warnings_seen_ = total;
 }
 
+void MujocoWorld::Impl::forward() {
+  std::copy(data_->qpos, data_->qpos + model_->nq, forward_qpos_.begin());
+  std::copy(data_->qacc_warmstart, data_->qacc_warmstart + model_->nv, forward_warmstart_.begin());
+  mj_forward(model_, data_);
+}
+
 void MujocoWorld::Impl::refreshOutputs(int steps_in_period) {
+  refreshTruth(steps_in_period);
+  updateOdometryFaults(data_->time);
+  for (Vehicle& v : vehicles_) v.estimator.sample(kPhysicsPeriod * kStepsPerControl);
+  countWarnings();
+}
+
+void MujocoWorld::Impl::refreshTruth(int steps_in_period) {
   // Means over the period's physics steps; with no period yet (t = 0), the instant values.
+  // From the world's state only (no noise is drawn): a restored checkpoint calls it again.
   const double mean_scale = steps_in_period > 0 ? 1.0 / steps_in_period : 0.0;
   truth_.time = data_->time;
   truth_.step = counters_.control_steps;
@@ -1015,8 +1048,6 @@ void MujocoWorld::Impl::refreshOutputs(int steps_in_period) {
     t.autopilot_attitude = v.imu.attitude();
     t.thrust_scale = v.forces.thrustScale();
   }
-  updateOdometryFaults(data_->time);
-  for (Vehicle& v : vehicles_) v.estimator.sample(kPhysicsPeriod * kStepsPerControl);
   if (payload_body_ >= 0) {
     PayloadTruth& pt = truth_.payload;
     const double* x = data_->xpos + 3 * payload_body_;
@@ -1036,7 +1067,6 @@ void MujocoWorld::Impl::refreshOutputs(int steps_in_period) {
     wt.tension_instant = wires_[w].stiffness > 0.0 ? elasticTension(wires_[w]) : wireTension(t);
     wt.tension = steps_in_period > 0 ? tension_sums_[w] * mean_scale : wt.tension_instant;
   }
-  countWarnings();
 }
 
 CommandResult MujocoWorld::Impl::setCommand(int index, const AttitudeThrustCommand& command,
@@ -1078,7 +1108,7 @@ void MujocoWorld::Impl::stepControlPeriod() {
   // forces (it changes no state, so the period sums above stay what was integrated).
   applyActors(data_->time, false);
   applyFaults(data_->time);
-  mj_forward(model_, data_);
+  forward();
   checkDivergence();
   refreshOutputs(kStepsPerControl);
 }
@@ -1088,6 +1118,314 @@ const Vehicle& MujocoWorld::Impl::vehicle(int index) const {
     throw std::out_of_range("MujocoWorld: no vehicle index " + std::to_string(index));
   }
   return vehicles_[index];
+}
+
+// --- checkpoint (docs/faults.md, "world_restart") -------------------------------------------
+
+std::uint64_t MujocoWorld::Impl::modelHash() const {
+  // The numbers of the model as the constructor left it (masses, inertias, geometry, joints,
+  // wire lengths and elasticity, timestep, gravity): another scene file or another override
+  // gives another hash.
+  std::uint64_t h = fnv1a64(nullptr, 0);
+  const auto add = [&h](const auto* p, int n) {
+    if (n > 0) h = fnv1a64(p, sizeof(*p) * static_cast<std::size_t>(n), h);
+  };
+  const mjModel* m = model_;
+  add(m->body_parentid, m->nbody);
+  add(m->body_mass, m->nbody);
+  add(m->body_inertia, 3 * m->nbody);
+  add(m->body_pos, 3 * m->nbody);
+  add(m->body_quat, 4 * m->nbody);
+  add(m->body_ipos, 3 * m->nbody);
+  add(m->jnt_type, m->njnt);
+  add(m->jnt_qposadr, m->njnt);
+  add(m->geom_type, m->ngeom);
+  add(m->geom_size, 3 * m->ngeom);
+  add(m->geom_pos, 3 * m->ngeom);
+  add(m->tendon_range, 2 * m->ntendon);
+  add(m->tendon_limited, m->ntendon);
+  add(&m->opt.timestep, 1);
+  add(m->opt.gravity, 3);
+  for (const Wire& w : wires_) {
+    add(&w.stiffness, 1);
+    add(&w.damping, 1);
+  }
+  return h;
+}
+
+SceneFingerprint MujocoWorld::Impl::fingerprint() const {
+  SceneFingerprint f;
+  f.vehicle_names = names_;
+  const mjModel* m = model_;
+  const auto size = [](int n) { return static_cast<std::uint64_t>(n); };
+  f.sizes = {{"nq", size(m->nq)},
+             {"nv", size(m->nv)},
+             {"na", size(m->na)},
+             {"nu", size(m->nu)},
+             {"nbody", size(m->nbody)},
+             {"njnt", size(m->njnt)},
+             {"ngeom", size(m->ngeom)},
+             {"nsite", size(m->nsite)},
+             {"ntendon", size(m->ntendon)},
+             {"nmocap", size(m->nmocap)},
+             {"nuserdata", size(m->nuserdata)},
+             {"njmax", size(m->njmax)},
+             {"nconmax", size(m->nconmax)},
+             {"wires", wires_.size()},
+             {"actors", actors_.size()},
+             {"faults", config_.faults.size()},
+             {"seed", config_.seed},
+             {"model hash", model_hash_}};
+  return f;
+}
+
+void MujocoWorld::Impl::saveVehicle(CheckpointWriter& w, const Vehicle& v) const {
+  w.section("vehicle");
+  v.autopilot.save(w);
+  v.forces.save(w);
+  v.motors.save(w);
+  v.estimator.save(w);
+  v.imu.save(w);
+  v.rotor_noise.save(w);
+  w.section("vehicle outputs");
+  w.pod(v.rotor_measurement.stamp);
+  w.matrix(v.rotor_measurement.speeds);
+  w.pod(v.rotor_samples);
+  v.sensor_noise.save(w);
+  w.matrix(v.sensor_filtered);
+  w.matrix(v.sensor_true);
+  w.boolean(v.sensor.present);
+  w.pod(v.sensor.samples);
+  w.pod(v.sensor.stamp);
+  w.matrix(v.sensor.force);
+  w.matrix(v.sensor.true_force);
+  w.matrix(v.wind);
+  w.boolean(v.odometry_available);
+  w.boolean(v.link.state_lost);
+  w.boolean(v.link.command_lost);
+  w.pod(v.link.command_delay);
+  w.boolean(v.link.restart_handshake);
+  w.boolean(v.link.stack_down);
+  w.matrix(v.odometry_jump);
+  w.matrix(v.rotor_efficiency);
+  for (bool failed : v.rotor_failed) w.boolean(failed);
+  w.matrix(v.force_sum);
+  w.matrix(v.torque_sum);
+  for (const ContactSample& c : v.contact_samples) {
+    w.pod(c.time);
+    w.matrix(c.force);
+    w.pod<std::int32_t>(c.contacts);
+  }
+  w.pod<std::int32_t>(v.contact_sample_count);
+}
+
+void MujocoWorld::Impl::restoreVehicle(CheckpointReader& r, Vehicle& v) {
+  r.section("vehicle");
+  v.autopilot.restore(r);
+  v.forces.restore(r);
+  v.motors.restore(r);
+  v.estimator.restore(r);
+  v.imu.restore(r);
+  v.rotor_noise.restore(r);
+  r.section("vehicle outputs");
+  v.rotor_measurement.stamp = r.finite();
+  r.matrix(v.rotor_measurement.speeds);
+  r.pod(v.rotor_samples);
+  v.sensor_noise.restore(r);
+  r.matrix(v.sensor_filtered);
+  r.matrix(v.sensor_true);
+  if (r.boolean() != v.sensor.present) r.fail("force sensor present in one world only");
+  r.pod(v.sensor.samples);
+  v.sensor.stamp = r.finite();
+  r.matrix(v.sensor.force);
+  r.matrix(v.sensor.true_force);
+  r.matrix(v.wind);
+  v.odometry_available = r.boolean();
+  v.link.state_lost = r.boolean();
+  v.link.command_lost = r.boolean();
+  v.link.command_delay = r.finite();
+  v.link.restart_handshake = r.boolean();
+  v.link.stack_down = r.boolean();
+  r.matrix(v.odometry_jump);
+  r.matrix(v.rotor_efficiency);
+  for (bool& failed : v.rotor_failed) failed = r.boolean();
+  r.matrix(v.force_sum);
+  r.matrix(v.torque_sum);
+  bool finite = v.rotor_measurement.speeds.allFinite() && v.sensor_filtered.allFinite() &&
+                v.sensor_true.allFinite() && v.sensor.force.allFinite() &&
+                v.sensor.true_force.allFinite() && v.wind.allFinite() &&
+                v.odometry_jump.allFinite() && v.rotor_efficiency.allFinite() &&
+                v.force_sum.allFinite() && v.torque_sum.allFinite();
+  for (ContactSample& c : v.contact_samples) {
+    c.time = r.finite();
+    r.matrix(c.force);
+    c.contacts = r.pod<std::int32_t>();
+    finite = finite && c.force.allFinite() && c.contacts >= 0;
+  }
+  if (!finite) r.fail("non-finite or negative vehicle output");
+  v.contact_sample_count = r.pod<std::int32_t>();
+  if (v.contact_sample_count < 0 || v.contact_sample_count > kStepsPerControl) {
+    r.fail("contact sample count out of range");
+  }
+}
+
+void MujocoWorld::Impl::save(CheckpointWriter& w) const {
+  fingerprint().write(w);
+  w.section("world");
+  w.pod(counters_.physics_steps);
+  w.pod(counters_.control_steps);
+  w.pod(counters_.accepted_commands);
+  w.pod(counters_.clamped_commands);
+  w.pod(counters_.rejected_commands);
+  w.pod(counters_.failsafe_activations);
+  w.pod(counters_.mujoco_warnings);
+  w.pod(warnings_seen_);
+  // mjData: the state (time, qpos, qvel, act), the inputs of a forward pass (ctrl, applied
+  // forces, mocap, userdata), the qpos and warm start the last forward pass began with and
+  // the qpos and acceleration it left (the restore checks that it finds them again), the
+  // warnings.
+  const mjModel* m = model_;
+  const mjData* d = data_;
+  w.section("mjData");
+  w.pod(d->time);
+  w.doubles(forward_qpos_.data(), forward_qpos_.size());
+  w.doubles(d->qvel, m->nv);
+  w.doubles(d->act, m->na);
+  w.doubles(d->ctrl, m->nu);
+  w.doubles(d->qfrc_applied, m->nv);
+  w.doubles(d->xfrc_applied, 6 * static_cast<std::size_t>(m->nbody));
+  w.doubles(d->mocap_pos, 3 * static_cast<std::size_t>(m->nmocap));
+  w.doubles(d->mocap_quat, 4 * static_cast<std::size_t>(m->nmocap));
+  w.doubles(d->userdata, m->nuserdata);
+  w.doubles(forward_warmstart_.data(), forward_warmstart_.size());
+  w.doubles(d->qpos, m->nq);
+  w.doubles(d->qacc, m->nv);
+  for (const mjWarningStat& s : d->warning) {
+    w.pod<std::int32_t>(s.lastinfo);
+    w.pod<std::int32_t>(s.number);
+  }
+  // The model's numbers the world changes as it runs: a wire_length actor's rest length,
+  // a broken wire's limit.
+  w.section("wires");
+  for (const Wire& wire : wires_) {
+    w.pod(wire.stiffness);
+    w.pod(wire.damping);
+    w.pod(wire.tension);
+    w.boolean(wire.broken);
+    w.boolean(m->tendon_limited[wire.tendon] != 0);
+    w.pod(m->tendon_range[2 * wire.tendon + 1]);
+  }
+  w.doubles(tension_sums_.data(), tension_sums_.size());
+  for (const Vehicle& v : vehicles_) saveVehicle(w, v);
+  w.section("actors");
+  for (const Actor& a : actors_) {
+    a.gust_noise.save(w);
+    w.matrix(a.gust);
+  }
+  w.section("snags");
+  for (const Snag& s : snags_) {
+    w.boolean(s.holding);
+    w.matrix(s.anchor);
+  }
+  w.section("end");
+}
+
+void MujocoWorld::Impl::restore(CheckpointReader& r) {
+  // The caller checked the fingerprint (same model sizes, vehicles, wires, actors, faults).
+  r.section("world");
+  WorldCounters counters;
+  r.pod(counters.physics_steps);
+  r.pod(counters.control_steps);
+  r.pod(counters.accepted_commands);
+  r.pod(counters.clamped_commands);
+  r.pod(counters.rejected_commands);
+  r.pod(counters.failsafe_activations);
+  r.pod(counters.mujoco_warnings);
+  if (counters.physics_steps != counters.control_steps * kStepsPerControl) {
+    r.fail("physics and control step counts disagree");
+  }
+  const auto warnings_seen = r.pod<std::uint64_t>();
+
+  const mjModel* m = model_;
+  r.section("mjData");
+  const double time = r.finite();
+  const auto n = [](int count, int per = 1) {
+    return static_cast<std::size_t>(count) * static_cast<std::size_t>(per);
+  };
+  std::vector<double> qpos(n(m->nq)), qvel(n(m->nv)), act(n(m->na)), ctrl(n(m->nu)), qfrc(n(m->nv)),
+      xfrc(n(m->nbody, 6)), mocap_pos(n(m->nmocap, 3)), mocap_quat(n(m->nmocap, 4)),
+      userdata(n(m->nuserdata)), warmstart(n(m->nv)), qpos_after(n(m->nq)), qacc(n(m->nv));
+  for (std::vector<double>* a : {&qpos, &qvel, &act, &ctrl, &qfrc, &xfrc, &mocap_pos, &mocap_quat,
+                                 &userdata, &warmstart, &qpos_after, &qacc}) {
+    r.doubles(a->data(), a->size());
+    if (!std::all_of(a->begin(), a->end(), [](double x) { return std::isfinite(x); })) {
+      r.fail("non-finite MuJoCo state");
+    }
+  }
+  std::array<mjWarningStat, mjNWARNING> warnings{};
+  for (mjWarningStat& s : warnings) {
+    s.lastinfo = r.pod<std::int32_t>();
+    s.number = r.pod<std::int32_t>();
+    if (s.number < 0) r.fail("negative warning count");
+  }
+  for (const auto& [warning, what] :
+       {std::pair{mjWARN_BADQPOS, "qpos"}, std::pair{mjWARN_BADQVEL, "qvel"},
+        std::pair{mjWARN_BADQACC, "qacc"}}) {
+    if (warnings[warning].number > 0)
+      r.fail(std::string("the world had diverged (bad ") + what + ")");
+  }
+
+  r.section("wires");
+  for (Wire& w : wires_) {
+    w.stiffness = r.finite();
+    w.damping = r.finite();
+    w.tension = r.finite();
+    w.broken = r.boolean();
+    model_->tendon_limited[w.tendon] = r.boolean() ? 1 : 0;
+    model_->tendon_range[2 * w.tendon + 1] = r.finite();
+    if (w.stiffness < 0.0 || w.damping < 0.0) r.fail("negative wire stiffness or damping");
+  }
+  r.doubles(tension_sums_.data(), tension_sums_.size());
+  for (Vehicle& v : vehicles_) restoreVehicle(r, v);
+  r.section("actors");
+  for (Actor& a : actors_) {
+    a.gust_noise.restore(r);
+    r.matrix(a.gust);
+    if (!a.gust.allFinite()) r.fail("non-finite gust");
+  }
+  r.section("snags");
+  for (Snag& s : snags_) {
+    s.holding = r.boolean();
+    r.matrix(s.anchor);
+    if (!s.anchor.allFinite()) r.fail("non-finite snag anchor");
+  }
+  r.section("end");
+  r.expectEnd();
+
+  counters_ = counters;
+  warnings_seen_ = warnings_seen;
+  mjData* d = data_;
+  d->time = time;
+  std::copy(qpos.begin(), qpos.end(), d->qpos);
+  std::copy(qvel.begin(), qvel.end(), d->qvel);
+  std::copy(act.begin(), act.end(), d->act);
+  std::copy(ctrl.begin(), ctrl.end(), d->ctrl);
+  std::copy(qfrc.begin(), qfrc.end(), d->qfrc_applied);
+  std::copy(xfrc.begin(), xfrc.end(), d->xfrc_applied);
+  std::copy(mocap_pos.begin(), mocap_pos.end(), d->mocap_pos);
+  std::copy(mocap_quat.begin(), mocap_quat.end(), d->mocap_quat);
+  std::copy(userdata.begin(), userdata.end(), d->userdata);
+  // The last output forward pass again, from the qpos and warm start it had: the same
+  // normalised quaternions, contacts, constraint forces and accelerations, and the same warm
+  // start for the next step.
+  std::copy(warmstart.begin(), warmstart.end(), d->qacc_warmstart);
+  forward();
+  std::copy(warnings.begin(), warnings.end(), d->warning);  // as before the pass, which repeats
+  if (!std::equal(qpos_after.begin(), qpos_after.end(), d->qpos) ||
+      !std::equal(qacc.begin(), qacc.end(), d->qacc)) {
+    r.fail("the restored state does not reproduce the checkpoint's positions and accelerations");
+  }
+  refreshTruth(counters_.control_steps > 0 ? kStepsPerControl : 0);
 }
 
 // --- public interface ------------------------------------------------------------------------
@@ -1162,6 +1500,42 @@ const mjModel* MujocoWorld::mujocoModel() const {
 }
 const mjData* MujocoWorld::mujocoData() const {
   return impl_->data_;
+}
+
+std::vector<std::uint8_t> MujocoWorld::checkpoint() const {
+  CheckpointWriter w;
+  impl_->save(w);
+  return frameCheckpoint(w.data());
+}
+
+void MujocoWorld::restore(const std::uint8_t* data, std::size_t size) {
+  CheckpointReader r = openCheckpoint(data, size);
+  const SceneFingerprint fingerprint = impl_->fingerprint();
+  fingerprint.check(r);
+  // A checkpoint that passes the checksum and fingerprint but is refused further on (a
+  // crafted one) must not leave a half-restored world: restore this world's own state then.
+  const std::vector<std::uint8_t> backup = checkpoint();
+  try {
+    impl_->restore(r);
+  } catch (...) {
+    CheckpointReader b = openCheckpoint(backup.data(), backup.size());
+    fingerprint.check(b);
+    impl_->restore(b);
+    throw;
+  }
+}
+
+void MujocoWorld::saveCheckpoint(const std::string& path) const {
+  writeCheckpointFile(path, checkpoint());
+}
+
+void MujocoWorld::restoreCheckpoint(const std::string& path) {
+  const std::vector<std::uint8_t> bytes = readCheckpointFile(path);
+  try {
+    restore(bytes.data(), bytes.size());
+  } catch (const CheckpointError& e) {
+    throw CheckpointError("checkpoint file '" + path + "': " + e.what());
+  }
 }
 
 }  // namespace passive_force_control::sim

@@ -1,5 +1,10 @@
 #include "passive_force_control/sim/noise_source.h"
 
+#include <locale>
+#include <sstream>
+
+#include "passive_force_control/sim/checkpoint_io.h"
+
 namespace passive_force_control::sim {
 namespace {
 
@@ -33,6 +38,31 @@ double NoiseSource::uniform() {
   // 53 random bits: exact and portable (std::uniform_real_distribution is not specified
   // bit-for-bit across standard libraries).
   return static_cast<double>(engine_() >> 11) * 0x1.0p-53;
+}
+
+void NoiseSource::save(CheckpointWriter& w) const {
+  // The standard streams write the full state (the distribution at max_digits10: exact).
+  std::ostringstream out;
+  out.imbue(std::locale::classic());
+  out << engine_ << ' ' << normal_;
+  w.section("noise");
+  w.string(out.str());
+}
+
+void NoiseSource::restore(CheckpointReader& r) {
+  r.section("noise");
+  std::istringstream in(r.string(kMaxStateText));
+  in.imbue(std::locale::classic());
+  std::mt19937_64 engine;
+  std::normal_distribution<double> normal;
+  in >> engine >> normal;
+  if (in.fail()) r.fail("random engine state does not parse");
+  in >> std::ws;
+  if (!in.eof()) r.fail("random engine state has trailing text");
+  // Every source draws from N(0, 1) and scales: anything else is not this world's.
+  if (normal.mean() != 0.0 || normal.stddev() != 1.0) r.fail("normal distribution is not N(0, 1)");
+  engine_ = engine;
+  normal_ = normal;
 }
 
 }  // namespace passive_force_control::sim

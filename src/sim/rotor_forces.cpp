@@ -1,5 +1,7 @@
 #include "passive_force_control/sim/rotor_forces.h"
 
+#include "passive_force_control/sim/checkpoint_io.h"
+
 #include <Eigen/Geometry>
 #include <cmath>
 
@@ -47,6 +49,35 @@ const model::RotorVector& FirstOrderMotors::step(const model::RotorVector& setpo
   speeds_ += alpha_ * (target - speeds_);
   speeds_ = speeds_.cwiseMax(0.0).cwiseMin(max_speed_);
   return speeds_;
+}
+
+void RotorForces::save(CheckpointWriter& w) const {
+  w.section("rotor_forces");
+  w.pod(thrust_scale_);
+  w.matrix(efficiency_);
+}
+
+void RotorForces::restore(CheckpointReader& r) {
+  r.section("rotor_forces");
+  const double scale = r.finite();
+  model::RotorVector efficiency;
+  r.matrix(efficiency);
+  if (!efficiency.allFinite()) r.fail("non-finite rotor efficiency");
+  thrust_scale_ = scale;
+  efficiency_ = efficiency;
+}
+
+void FirstOrderMotors::save(CheckpointWriter& w) const {
+  w.section("motors");
+  w.matrix(speeds_);
+}
+
+void FirstOrderMotors::restore(CheckpointReader& r) {
+  r.section("motors");
+  model::RotorVector speeds;
+  r.matrix(speeds);
+  if (!speeds.allFinite() || (speeds.array() < 0.0).any()) r.fail("bad rotor speed");
+  speeds_ = speeds;
 }
 
 }  // namespace passive_force_control::sim

@@ -9,6 +9,9 @@
 
 namespace passive_force_control::sim {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 /// The Firefly's low-level autopilot: attitude loop and mixer at 1 kHz, fed by its own
 /// (here: perfect) IMU attitude, with the nominal vehicle model it was tuned for, and the
 /// failsafe of a real autopilot when the command stream stops.
@@ -36,6 +39,11 @@ class Autopilot {
   /// The mixer with priorities, as on real autopilots: thrust and roll/pitch torque first,
   /// the yaw torque scaled down to what the rotors can still give within 0..max speed.
   model::RotorVector mix(const model::RotorWrench& wrench) const;
+
+  /// The command, its stamp, the failsafe's mode and start, the set points (the nominal
+  /// model and the config come from the constructor). restore() refuses an unknown mode.
+  void save(CheckpointWriter& w) const;
+  void restore(CheckpointReader& r);
 
  private:
   model::FireflyParameters nominal_;

@@ -10,6 +10,9 @@
 
 namespace passive_force_control::sim {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 /// Stands in for the vehicle's state estimation (motion capture or visual-inertial odometry):
 /// the true state `latency` ago, with white noise on every component and, for VI, a slowly
 /// drifting position and yaw offset (random walks), a correlated position error whose time
@@ -29,6 +32,13 @@ class EstimatorStandIn {
   const StateEstimate& estimate() const { return estimate_; }
   /// A fault's offset of the position output (odometry_jump), added from the next sample on.
   void setFaultOffset(const Eigen::Vector3d& offset) { fault_offset_ = offset; }
+
+  /// Everything that evolves: the delay line, the drifts and correlated errors, their cached
+  /// discretisation, the jump count, the fault offset, the estimate and the noise stream.
+  /// restore() refuses a delay line of another length (another latency) and keeps its state
+  /// if the stored one is refused.
+  void save(CheckpointWriter& w) const;
+  void restore(CheckpointReader& r);
 
  private:
   struct Sample {

@@ -9,6 +9,9 @@
 
 namespace passive_force_control::sim {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 /// The autopilot's attitude estimate as on a real flight controller: a gyro (white noise,
 /// a random-walk bias) integrated at 1 kHz and pulled towards a noisy absolute attitude
 /// reference (accelerometer tilt + heading) by a complementary filter with time constant
@@ -27,6 +30,11 @@ class ImuAttitude {
 
   const Eigen::Quaterniond& attitude() const { return seen_.orientation; }
   const Eigen::Vector3d& gyroBias() const { return bias_; }
+
+  /// The bias, the state it last returned and its noise stream (config and dt come from the
+  /// constructor). restore() keeps the state if the stored one is refused.
+  void save(CheckpointWriter& w) const;
+  void restore(CheckpointReader& r);
 
  private:
   ImuConfig config_;

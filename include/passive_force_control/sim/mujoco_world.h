@@ -1,5 +1,6 @@
 #pragma once
 
+#include <cstdint>
 #include <memory>
 #include <stdexcept>
 #include <string>
@@ -83,6 +84,23 @@ class MujocoWorld {
   const GroundTruth& groundTruth() const;
   AutopilotMode autopilotMode(int vehicle) const;
   const WorldCounters& counters() const;
+
+  /// A checkpoint of everything that evolves (docs/faults.md, "world_restart"): MuJoCo's state
+  /// and what the forward pass starts from, the motors, every vehicle's autopilot, IMU,
+  /// estimator stand-in and noise streams, the force sensors, the faults' wire and snag state,
+  /// the actors' gusts, the step counter and counters. A world constructed from the same
+  /// config (same scene, same seed) that restores it continues bit for bit as this one would.
+  /// In the format of world_checkpoint.h.
+  std::vector<std::uint8_t> checkpoint() const;
+  /// Restores a checkpoint(): the outputs (ground truth, estimates, rotor speeds) are then
+  /// those of the world that wrote it, at its step. Throws CheckpointError naming the
+  /// problem (truncated, wrong magic or version, corrupt, another scene, another vehicle
+  /// count); then this world is as it was before the call.
+  void restore(const std::uint8_t* data, std::size_t size);
+  /// checkpoint() into a file / restore() from a file (CheckpointError: also a missing or
+  /// unreadable file, naming the path).
+  void saveCheckpoint(const std::string& path) const;
+  void restoreCheckpoint(const std::string& path);
 
   /// Advanced use (tests, render tool): the underlying MuJoCo model and data.
   const ::mjModel_* mujocoModel() const;

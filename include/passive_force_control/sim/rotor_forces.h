@@ -7,6 +7,9 @@
 
 namespace passive_force_control::sim {
 
+class CheckpointWriter;
+class CheckpointReader;
+
 /// A force and a torque about the centre of mass, both in the body frame.
 struct BodyWrench {
   Eigen::Vector3d force = Eigen::Vector3d::Zero();
@@ -37,6 +40,10 @@ class RotorForces {
   /// Per-rotor thrust factor (rotor_efficiency fault), 1 = healthy; the drag moment follows.
   void setRotorEfficiency(const model::RotorVector& efficiency) { efficiency_ = efficiency; }
 
+  /// The thrust scale and the rotor efficiencies (the parameters come from the constructor).
+  void save(CheckpointWriter& w) const;
+  void restore(CheckpointReader& r);
+
  private:
   model::FireflyParameters params_;
   double thrust_scale_ = 1.0;
@@ -51,6 +58,10 @@ class FirstOrderMotors {
   void reset(const model::RotorVector& speeds) { speeds_ = speeds; }
   const model::RotorVector& step(const model::RotorVector& setpoints);
   const model::RotorVector& speeds() const { return speeds_; }
+
+  /// The rotor speeds; restore() refuses non-finite or negative ones.
+  void save(CheckpointWriter& w) const;
+  void restore(CheckpointReader& r);
 
  private:
   double alpha_;
