@@ -51,7 +51,8 @@ target_compile_definitions(fuzz_pfc PUBLIC PFC_SOURCE_DIR="${PFC_ROOT}")
 
 # One binary per harness: test/fuzz/fuzz_<name>.cpp, seeds in test/fuzz/<name>/.
 set(PFC_FUZZERS lcm_decode message_checks firefly_parameters force_estimator_parameters
-    admittance_parameters linear_mpc_parameters layered_config world_config scene_generator)
+    admittance_parameters linear_mpc_parameters layered_config world_config scene_generator
+    world_checkpoint)
 foreach(name ${PFC_FUZZERS})
   add_executable(fuzz_${name} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_${name}.cpp)
   target_link_libraries(fuzz_${name} fuzz_pfc)
