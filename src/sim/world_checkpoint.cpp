@@ -80,18 +80,22 @@ std::uint64_t fnv1a64(const void* data, std::size_t size, std::uint64_t hash) {
 }
 
 std::vector<std::uint8_t> frameCheckpoint(const std::vector<std::uint8_t>& payload) {
-  std::vector<std::uint8_t> out(kCheckpointHeaderSize);
-  std::memcpy(out.data(), kCheckpointMagic, 8);
+  // Sized once and filled in place (vector::insert of the payload here made GCC 12 warn a
+  // false -Warray-bounds).
+  const std::uint64_t size = payload.size();
+  std::vector<std::uint8_t> out(kCheckpointHeaderSize + payload.size() + kCheckpointChecksumSize);
   const std::uint32_t version = kCheckpointVersion;
   const std::uint32_t reserved = 0;
-  const std::uint64_t size = payload.size();
+  std::memcpy(out.data(), kCheckpointMagic, 8);
   std::memcpy(out.data() + 8, &version, 4);
   std::memcpy(out.data() + 12, &reserved, 4);
   std::memcpy(out.data() + 16, &size, 8);
-  out.insert(out.end(), payload.begin(), payload.end());
-  const std::uint64_t checksum = fnv1a64(out.data(), out.size());
-  const auto* c = reinterpret_cast<const std::uint8_t*>(&checksum);
-  out.insert(out.end(), c, c + kCheckpointChecksumSize);
+  if (!payload.empty()) {
+    std::memcpy(out.data() + kCheckpointHeaderSize, payload.data(), payload.size());
+  }
+  const std::size_t end = kCheckpointHeaderSize + payload.size();
+  const std::uint64_t checksum = fnv1a64(out.data(), end);
+  std::memcpy(out.data() + end, &checksum, kCheckpointChecksumSize);
   return out;
 }
 

@@ -61,7 +61,6 @@ class CheckpointWriter {
   }
 
   const std::vector<std::uint8_t>& data() const { return data_; }
-  std::vector<std::uint8_t> release() { return std::move(data_); }
 
  private:
   void bytes(const void* p, std::size_t n) {
