@@ -11,7 +11,8 @@ root="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 seconds="${FUZZ_SECONDS:-60}"
 build="$(realpath -m "${FUZZ_BUILD_DIR:-${root}/build-fuzz}")"
 all="lcm_decode message_checks firefly_parameters force_estimator_parameters
-     admittance_parameters linear_mpc_parameters layered_config world_config scene_generator"
+     admittance_parameters linear_mpc_parameters layered_config world_config scene_generator
+     world_checkpoint"
 harnesses="${FUZZ_HARNESSES:-${all}}"
 
 cxx="$(command -v clang++-14 || true)"

@@ -133,20 +133,46 @@ def write_scene(args, root):
     return path
 
 
+CORE_ATTEMPTS = 3
+
+
+def start_master(master, retry):
+    """Waits for master's roscore (started); one that exits at start-up (its free port taken
+    meanwhile by another process, or it could not contact itself on a loaded machine) is
+    started again on another free port, at most CORE_ATTEMPTS times in all, when the ports were
+    chosen here (retry); a port given by --ports is not changed."""
+    for attempt in range(1, CORE_ATTEMPTS + 1):
+        try:
+            master.wait_core()
+            return
+        except RuntimeError as e:
+            if not retry or attempt == CORE_ATTEMPTS:
+                raise
+            print("run_transport_n: %s; starting it again on another port (attempt %d of %d)"
+                  % (e, attempt + 1, CORE_ATTEMPTS), flush=True)
+            stop_all([master], grace=5.0)
+            master.use_port(free_port())
+            master.start_core()
+
+
 class Master:
     """One ROS master (roscore) and one roslaunch on it, each in its own process group."""
 
     def __init__(self, name, port, out_dir):
-        self.name, self.port = name, port
-        self.uri = "http://127.0.0.1:%d" % port
+        self.name = name
         self.log_dir = os.path.join(out_dir, "ros", name)
         os.makedirs(self.log_dir, exist_ok=True)
+        self.core = None
+        self.launch = None
+        self.use_port(port)
+
+    def use_port(self, port):
+        self.port = port
+        self.uri = "http://127.0.0.1:%d" % port
         self.env = dict(os.environ, ROS_MASTER_URI=self.uri, ROS_HOME=self.log_dir,
                         ROS_LOG_DIR=self.log_dir, ROS_IP="127.0.0.1")
         self.env.pop("ROS_HOSTNAME", None)
         self.env["PATH"] = "/usr/bin:/bin:" + self.env.get("PATH", "")
-        self.core = None
-        self.launch = None
 
     def start_core(self):
         self.core = subprocess.Popen(["roscore", "-p", str(self.port)], env=self.env,
@@ -283,7 +309,7 @@ def run(args):
         for m in masters:
             m.start_core()
         for m in masters:
-            m.wait_core()
+            start_master(m, retry=args.ports == 0)
         world.start_launch(os.path.join(root, "launch/include/transport_n_world.launch"), {
             "out_dir": args.out_dir, "vehicles": args.n, "world_config": scene,
             "scenario_config": scenario, "seed": args.seed, "estimator": args.estimator,

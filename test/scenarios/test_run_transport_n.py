@@ -174,3 +174,42 @@ class Arguments(unittest.TestCase):
 
 if __name__ == "__main__":
     unittest.main()
+
+
+class CoreRestart(unittest.TestCase):
+    """A roscore that exits at start-up (its free port taken meanwhile) is started again on
+    another port; a port given by --ports is not changed."""
+
+    class Flaky:
+        def __init__(self, failures):
+            self.failures, self.ports, self.starts = failures, [11000], 0
+
+        def wait_core(self):
+            if self.failures:
+                self.failures -= 1
+                raise RuntimeError("roscore on port %d exited (1)" % self.ports[-1])
+
+        def use_port(self, port):
+            self.ports.append(port)
+
+        def start_core(self):
+            self.starts += 1
+
+        def processes(self):
+            return []
+
+    def test_a_roscore_that_exits_is_started_again_on_another_port(self):
+        m = self.Flaky(failures=2)
+        with contextlib.redirect_stdout(io.StringIO()) as out:
+            launcher.start_master(m, retry=True)
+        self.assertEqual((len(m.ports), m.starts), (3, 2))
+        self.assertIn("attempt 2 of 3", out.getvalue())
+
+    def test_it_gives_up_after_three_attempts_or_at_once_on_a_given_port(self):
+        with contextlib.redirect_stdout(io.StringIO()):
+            with self.assertRaises(RuntimeError):
+                launcher.start_master(self.Flaky(failures=3), retry=True)
+        m = self.Flaky(failures=1)
+        with self.assertRaises(RuntimeError):
+            launcher.start_master(m, retry=False)
+        self.assertEqual((m.ports, m.starts), ([11000], 0))
