@@ -3,11 +3,28 @@
 #include <cmath>
 #include <string>
 
+#include "passive_force_control/admittance/admittance_controller.h"
 #include "passive_force_control/admittance/admittance_parameters.h"
 
 namespace passive_force_control::admittance::test {
 
 inline const std::string kSourceDir = PFC_SOURCE_DIR;
+
+/// The desired hover pose the FSM tests fly to.
+inline AdmittancePose hoverPose() {
+  AdmittancePose d;
+  d.position = Eigen::Vector3d(1.0, -2.0, 1.6);
+  d.yaw = 0.3;
+  return d;
+}
+
+/// A valid vehicle state at pose p, at rest.
+inline AdmittanceVehicleState at(const AdmittancePose& p) {
+  AdmittanceVehicleState v;
+  v.valid = true;
+  v.position = p.position;
+  return v;
+}
 
 /// Parameters with safety limits far away, so the pure second-order law can be checked.
 inline AdmittanceAxisParameters unlimitedAxis(double m, double c, double k) {

@@ -8,6 +8,8 @@
 #include "passive_force_control/model/quaternion_utils.h"
 
 using namespace passive_force_control::admittance;
+using passive_force_control::admittance::test::at;
+using passive_force_control::admittance::test::hoverPose;
 using passive_force_control::model::wrapAngle;
 
 namespace {
@@ -36,20 +38,6 @@ AdmittanceParameters testParameters() {
   p.collision.force_threshold = 20.0;
   p.validate();
   return p;
-}
-
-AdmittancePose hoverPose() {
-  AdmittancePose d;
-  d.position = Eigen::Vector3d(1.0, -2.0, 1.6);
-  d.yaw = 0.3;
-  return d;
-}
-
-AdmittanceVehicleState at(const AdmittancePose& p) {
-  AdmittanceVehicleState v;
-  v.valid = true;
-  v.position = p.position;
-  return v;
 }
 
 // Engages through the calibration with a constant wrench `bias`; returns the step count used.

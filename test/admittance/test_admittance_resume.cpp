@@ -6,10 +6,13 @@
 #include <limits>
 #include <string>
 
+#include "admittance_test_utils.h"
 #include "passive_force_control/admittance/admittance_controller.h"
 #include "passive_force_control/admittance/admittance_runner.h"
 
 using namespace passive_force_control::admittance;
+using passive_force_control::admittance::test::at;
+using passive_force_control::admittance::test::hoverPose;
 
 namespace {
 
@@ -36,20 +39,6 @@ AdmittanceParameters testParameters() {
   p.collision.force_threshold = 20.0;
   p.validate();
   return p;
-}
-
-AdmittancePose hoverPose() {
-  AdmittancePose d;
-  d.position = Eigen::Vector3d(1.0, -2.0, 1.6);
-  d.yaw = 0.3;
-  return d;
-}
-
-AdmittanceVehicleState at(const AdmittancePose& p) {
-  AdmittanceVehicleState v;
-  v.valid = true;
-  v.position = p.position;
-  return v;
 }
 
 // What the first calibration measured (the transport's slave: -1.35 N in z).
