@@ -78,7 +78,7 @@ if(TARGET pfc_sim)
   list(APPEND PFC_BRIDGE_TARGETS pfc_lockstep_world pfc_world_nodelet)
   pfc_add_gtest(test_world_lockstep
     SOURCES test/bridge/test_world_lockstep.cpp test/bridge/test_lockstep_world.cpp
-      test/bridge/test_link_faults.cpp
+      test/bridge/test_link_faults.cpp test/bridge/test_world_restart.cpp
     LIBRARIES pfc_lockstep_world)
   pfc_add_benchmark(bench_bridge SOURCES test/bridge/bench_bridge.cpp LIBRARIES pfc_lockstep_world)
   if(CATKIN_ENABLE_TESTING)

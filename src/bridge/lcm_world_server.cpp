@@ -63,6 +63,54 @@ void LcmWorldServer::openStep(int64_t k) {
   }
 }
 
+WorldLinkState LcmWorldServer::linkState() const {
+  WorldLinkState s;
+  s.open_step = open_step_;
+  s.truth_seq = truth_seq_;
+  s.status_seq = status_seq_;
+  s.unknown_vehicle = unknown_vehicle_;
+  s.problem_count = problem_count_;
+  for (const Vehicle& v : vehicles_) {
+    WorldLinkState::Vehicle o;
+    o.state_seq = v.state_seq;
+    o.rotor_seq = v.rotor_seq;
+    o.last_accepted_step = v.last_accepted_step;
+    o.command_seq_started = v.command_seq.started();
+    o.command_seq_last = v.command_seq.last();
+    o.command_seq_gaps = v.command_seq.gaps();
+    o.command_seq_missed = v.command_seq.missedTotal();
+    o.command_seq_repeated = v.command_seq.repeated();
+    o.command_seq_restarts = v.command_seq.restarts();
+    o.counters = v.counters;
+    s.vehicles.push_back(o);
+  }
+  return s;
+}
+
+void LcmWorldServer::resumeLinkState(const WorldLinkState& s) {
+  if (s.vehicles.size() != vehicles_.size()) {
+    throw ParameterError("vehicles", "the saved link has " + std::to_string(s.vehicles.size()) +
+                                         " vehicle(s), this world " +
+                                         std::to_string(vehicles_.size()));
+  }
+  openStep(s.open_step);
+  truth_seq_ = s.truth_seq;
+  status_seq_ = s.status_seq;
+  unknown_vehicle_ = s.unknown_vehicle;
+  problem_count_ = s.problem_count;
+  for (std::size_t i = 0; i < vehicles_.size(); ++i) {
+    Vehicle& v = vehicles_[i];
+    const WorldLinkState::Vehicle& o = s.vehicles[i];
+    v.state_seq = o.state_seq;
+    v.rotor_seq = o.rotor_seq;
+    v.last_accepted_step = o.last_accepted_step;
+    v.command_seq.resume(o.command_seq_started, o.command_seq_last, o.command_seq_gaps,
+                         o.command_seq_missed, o.command_seq_repeated, o.command_seq_restarts);
+    v.counters = o.counters;
+    v.pending.reset();
+  }
+}
+
 void LcmWorldServer::skipAnswer(int vehicle) {
   Vehicle& v = vehicles_.at(vehicle);
   v.skipped = true;

@@ -7,6 +7,7 @@
 
 #include "passive_force_control/bridge/world_lcm_messages.h"
 #include "passive_force_control/model/parameter_error.h"
+#include "passive_force_control/sim/world_checkpoint.h"
 
 namespace passive_force_control::bridge {
 
@@ -153,6 +154,17 @@ LockstepWorld::LockstepWorld(sim::MujocoWorld* world, LcmWorldServer* server,
                                            world_->vehicleNames()[i] + "'");
     }
   }
+  for (const sim::FaultConfig& f : world_->config().faults) {
+    if (f.kind != sim::FaultKind::kWorldRestart) continue;
+    if (!config_.lockstep) {
+      throw ParameterError("lockstep",
+                           "world_restart needs lockstep (the restored world must "
+                           "continue where every vehicle answered)");
+    }
+    if (config_.checkpoint_file.empty()) {
+      throw ParameterError("checkpoint_file", "world_restart needs a file for the checkpoint");
+    }
+  }
   autopilot_modes_.assign(world_->vehicleCount(), sim::AutopilotMode::kNormal);
   delayed_.resize(world_->vehicleCount());
   link_faults_.resize(world_->vehicleCount());
@@ -166,7 +178,8 @@ LockstepOutcome LockstepWorld::run(const std::function<bool()>& keep_running) {
   LockstepOutcome outcome;
   bool stopped = false;
   try {
-    stopped = config_.lockstep ? !start(keep_running, &outcome) : false;
+    // A restored world continues a run whose vehicles answered long ago: no handshake.
+    stopped = config_.lockstep && !restored_ ? !start(keep_running, &outcome) : false;
     if (!stopped) {
       stopped = !loop(keep_running, &outcome);
     }
@@ -217,9 +230,22 @@ bool LockstepWorld::loop(const std::function<bool()>& keep_running, LockstepOutc
   run_start_wall_ = rtf_window_start_wall_;
   run_start_sim_ = rtf_window_start_sim_;
   running_ = true;
+  bool restart_due = false;
+  bool answers_applied = restored_;  // the stopped world applied them before its checkpoint
   while (keep_running()) {
-    applyCommands();
+    if (!answers_applied) applyCommands();
+    answers_applied = false;
+    if (restart_due) {
+      // world_restart: every answer to step k is in and applied; the file holds all of it.
+      sim::writeCheckpointFile(config_.checkpoint_file, linkCheckpoint());
+      *outcome = stop(pfc_lcm::world_status_t::STOPPED_FOR_RESTART,
+                      "world_restart at step " + std::to_string(world_->step()) +
+                          ": checkpoint written to " + config_.checkpoint_file);
+      return false;
+    }
+    const double before = world_->time();
     world_->stepControlPeriod();
+    restart_due = worldRestartBetween(before, world_->time());
     listener_->onTime(*world_);
     listener_->onStepped(*world_);
     publishGroundTruth();
@@ -350,6 +376,169 @@ void LockstepWorld::paceRestartWindow() {
   std::this_thread::sleep_until(restart_tick_);
 }
 
+/// The step that reaches a world_restart's start stops the world (decided on the step grid).
+/// A restored world starts at that step without stepping into it, so it does not stop again.
+bool LockstepWorld::worldRestartBetween(double before, double after) const {
+  for (const sim::FaultConfig& f : world_->config().faults) {
+    if (f.kind == sim::FaultKind::kWorldRestart && before < f.start - 1e-9 &&
+        after >= f.start - 1e-9) {
+      return true;
+    }
+  }
+  return false;
+}
+
+namespace {
+
+void writeCounters(sim::CheckpointWriter& w, const WorldVehicleCounters& c) {
+  for (const uint64_t v :
+       {c.commands, c.malformed, c.rejected, c.clamped, c.late, c.future, c.duplicate,
+        c.sequence_gaps, c.sequence_missed, c.out_of_order, c.lockstep_timeouts}) {
+    w.pod(v);
+  }
+}
+
+void readCounters(sim::CheckpointReader& r, WorldVehicleCounters& c) {
+  for (uint64_t* v :
+       {&c.commands, &c.malformed, &c.rejected, &c.clamped, &c.late, &c.future, &c.duplicate,
+        &c.sequence_gaps, &c.sequence_missed, &c.out_of_order, &c.lockstep_timeouts}) {
+    r.pod(*v);
+  }
+}
+
+}  // namespace
+
+std::vector<std::uint8_t> LockstepWorld::linkCheckpoint() const {
+  sim::CheckpointWriter w;
+  w.section("lockstep");
+  const std::vector<std::uint8_t> world = world_->checkpoint();
+  w.string(std::string(world.begin(), world.end()));
+  w.section("server");
+  const WorldLinkState link = server_->linkState();
+  w.pod(link.open_step);
+  w.pod(link.truth_seq);
+  w.pod(link.status_seq);
+  w.pod(link.unknown_vehicle);
+  w.pod(link.problem_count);
+  w.pod<uint64_t>(link.vehicles.size());
+  for (const WorldLinkState::Vehicle& v : link.vehicles) {
+    w.pod(v.state_seq);
+    w.pod(v.rotor_seq);
+    w.pod(v.last_accepted_step);
+    w.boolean(v.command_seq_started);
+    w.pod(v.command_seq_last);
+    w.pod(v.command_seq_gaps);
+    w.pod(v.command_seq_missed);
+    w.pod(v.command_seq_repeated);
+    w.pod(v.command_seq_restarts);
+    writeCounters(w, v.counters);
+  }
+  w.section("runner");
+  w.pod(problems_reported_);
+  w.pod(world_restarts_);
+  for (std::size_t i = 0; i < link_faults_.size(); ++i) {
+    const LinkFaultCounters& f = link_faults_[i];
+    w.pod(f.states_withheld);
+    w.pod(f.commands_lost);
+    w.pod(f.commands_delayed);
+    w.pod(f.restarts);
+    w.pod(f.restart_wait_s);
+    w.pod<uint64_t>(delayed_[i].size());
+    for (const DelayedCommand& d : delayed_[i]) {
+      w.pod(d.apply_step);
+      w.pod(d.command.step);
+      w.pod(d.command.stamp);
+      w.pod(d.command.values.roll);
+      w.pod(d.command.values.pitch);
+      w.pod(d.command.values.yaw_rate);
+      w.pod(d.command.values.thrust);
+    }
+  }
+  return sim::frameCheckpoint(w.data());
+}
+
+void LockstepWorld::restoreLinkCheckpoint(const std::uint8_t* data, std::size_t size) {
+  sim::CheckpointReader r = sim::openCheckpoint(data, size);
+  r.section("lockstep");
+  const std::string world = r.string(sim::kMaxCheckpointSize);
+  r.section("server");
+  WorldLinkState link;
+  r.pod(link.open_step);
+  r.pod(link.truth_seq);
+  r.pod(link.status_seq);
+  r.pod(link.unknown_vehicle);
+  r.pod(link.problem_count);
+  const auto count = r.pod<uint64_t>();
+  if (count != static_cast<uint64_t>(world_->vehicleCount())) {
+    r.fail("the checkpoint's link has " + std::to_string(count) + " vehicle(s), this world " +
+           std::to_string(world_->vehicleCount()));
+  }
+  link.vehicles.resize(count);
+  for (WorldLinkState::Vehicle& v : link.vehicles) {
+    r.pod(v.state_seq);
+    r.pod(v.rotor_seq);
+    r.pod(v.last_accepted_step);
+    v.command_seq_started = r.boolean();
+    r.pod(v.command_seq_last);
+    r.pod(v.command_seq_gaps);
+    r.pod(v.command_seq_missed);
+    r.pod(v.command_seq_repeated);
+    r.pod(v.command_seq_restarts);
+    readCounters(r, v.counters);
+  }
+  r.section("runner");
+  const auto problems = r.pod<uint64_t>();
+  const auto restarts = r.pod<uint64_t>();
+  std::vector<LinkFaultCounters> faults(count);
+  std::vector<std::deque<DelayedCommand>> delayed(count);
+  for (std::size_t i = 0; i < count; ++i) {
+    LinkFaultCounters& f = faults[i];
+    r.pod(f.states_withheld);
+    r.pod(f.commands_lost);
+    r.pod(f.commands_delayed);
+    r.pod(f.restarts);
+    f.restart_wait_s = r.finite();
+    const auto queued = r.pod<uint64_t>();
+    if (queued > 100000) r.fail("a delay queue of " + std::to_string(queued) + " commands");
+    for (uint64_t q = 0; q < queued; ++q) {
+      DelayedCommand d;
+      r.pod(d.apply_step);
+      r.pod(d.command.step);
+      d.command.stamp = r.finite();
+      d.command.values.roll = r.finite();
+      d.command.values.pitch = r.finite();
+      d.command.values.yaw_rate = r.finite();
+      d.command.values.thrust = r.finite();
+      delayed[i].push_back(d);
+    }
+  }
+  r.expectEnd();
+  // Everything read: the world refuses its part (then nothing changed), or all of it applies.
+  world_->restore(reinterpret_cast<const std::uint8_t*>(world.data()), world.size());
+  if (link.open_step != static_cast<int64_t>(world_->step())) {
+    throw sim::CheckpointError("world_restart checkpoint: the link's open step " +
+                               std::to_string(link.open_step) + " is not the world's step " +
+                               std::to_string(world_->step()));
+  }
+  server_->resumeLinkState(link);
+  problems_reported_ = problems;
+  world_restarts_ = restarts + 1;
+  link_faults_ = faults;
+  delayed_ = delayed;
+  for (int i = 0; i < world_->vehicleCount(); ++i) autopilot_modes_[i] = world_->autopilotMode(i);
+  restored_ = true;
+  snapshot();
+}
+
+void LockstepWorld::restoreFrom(const std::string& path) {
+  const std::vector<std::uint8_t> bytes = sim::readCheckpointFile(path);
+  try {
+    restoreLinkCheckpoint(bytes.data(), bytes.size());
+  } catch (const sim::CheckpointError& e) {
+    throw sim::CheckpointError(path + ": " + e.what());
+  }
+}
+
 bool LockstepWorld::endTimeReached() const {
   return config_.end_time > 0.0 && world_->time() >= config_.end_time - 1e-9;
 }
@@ -475,6 +664,7 @@ void LockstepWorld::snapshot() {
     status_.link_faults[i] = link_faults_[i];
   }
   status_.unknown_vehicle_commands = server_->unknownVehicleCommands();
+  status_.world_restarts = world_restarts_;
 }
 
 /// Loud stop: never a silent hang. Every end is published with its reason.

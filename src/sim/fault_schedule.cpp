@@ -9,7 +9,7 @@
 namespace passive_force_control::sim {
 namespace {
 
-constexpr std::array<std::pair<FaultKind, const char*>, 11> kNames{{
+constexpr std::array<std::pair<FaultKind, const char*>, 12> kNames{{
     {FaultKind::kGust, "gust"},
     {FaultKind::kRotorEfficiency, "rotor_efficiency"},
     {FaultKind::kRotorFailure, "rotor_failure"},
@@ -21,6 +21,7 @@ constexpr std::array<std::pair<FaultKind, const char*>, 11> kNames{{
     {FaultKind::kWind, "wind"},
     {FaultKind::kWireSnag, "wire_snag"},
     {FaultKind::kStackRestart, "stack_restart"},
+    {FaultKind::kWorldRestart, "world_restart"},
 }};
 
 constexpr double kMaxGust = 50.0;  // N: several times the Firefly's weight
@@ -135,6 +136,15 @@ void FaultConfig::validate() const {
       require(duration > 0.0 && duration <= kMaxStackRestart, "duration",
               "must be in (0, 30] s: the window in which the stack is down (then the world "
               "waits for the restarted stack)");
+      break;
+    case FaultKind::kWorldRestart:
+      require(magnitude == 0.0, "magnitude", "has no meaning for world_restart");
+      require(duration > 0.0 && duration <= kMaxWorldRestart, "duration",
+              "must be in (0, 30] s: the wall-clock outage of the world's process (then it is "
+              "restored from its checkpoint)");
+      require(start > 0.0, "start",
+              "must be > 0 s for world_restart (the world stops after a step it ran)");
+      require(target.empty(), "target", "has no meaning for world_restart (the whole world)");
       break;
   }
   if (kind == FaultKind::kGust || kind == FaultKind::kOdometryJump || kind == FaultKind::kWind) {

@@ -363,6 +363,7 @@ void MujocoWorld::Impl::applyFaults(double time) {
       }
       case FaultKind::kOdometryDropout:
       case FaultKind::kStackRestart:
+      case FaultKind::kWorldRestart:  // the link's (bridge::LockstepWorld): stop and restore
       case FaultKind::kOdometryJump:
       case FaultKind::kLcmLoss:
       case FaultKind::kLcmDelay:

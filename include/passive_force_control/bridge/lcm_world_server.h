@@ -52,6 +52,29 @@ struct WorldVehicleCounters {
   uint64_t lockstep_timeouts = 0;
 };
 
+/// What the server keeps between steps that a restored world must continue (world_restart):
+/// the sequence numbers of every stream, the open step and what each vehicle answered.
+struct WorldLinkState {
+  struct Vehicle {
+    int64_t state_seq = 0;
+    int64_t rotor_seq = 0;
+    int64_t last_accepted_step = -1;
+    bool command_seq_started = false;
+    int64_t command_seq_last = 0;
+    uint64_t command_seq_gaps = 0;
+    uint64_t command_seq_missed = 0;
+    uint64_t command_seq_repeated = 0;
+    uint64_t command_seq_restarts = 0;
+    WorldVehicleCounters counters;
+  };
+  std::vector<Vehicle> vehicles;
+  int64_t open_step = -1;
+  int64_t truth_seq = 0;
+  int64_t status_seq = 0;
+  uint64_t unknown_vehicle = 0;
+  uint64_t problem_count = 0;
+};
+
 struct LockstepResult {
   bool complete = false;
   std::vector<std::string> missing;  // vehicles that did not answer in time
@@ -85,6 +108,14 @@ class LcmWorldServer {
   /// A new process answers for `vehicle` from now on (stack_restart): its command stream
   /// starts a new sequence (not counted as reordered).
   void expectNewSender(int vehicle) { vehicles_.at(vehicle).command_seq.expectNewSender(); }
+
+  /// The state a restored world's server continues from (world_restart). Call between steps,
+  /// after the open step's answers were taken.
+  WorldLinkState linkState() const;
+  /// Continues `state` (same vehicle count, else ParameterError): the next state, rotor-speed,
+  /// truth and status messages carry the next sequence numbers, and the vehicles' command
+  /// streams continue. Opens `state.open_step` with nothing answered.
+  void resumeLinkState(const WorldLinkState& state);
 
   /// Publish functions fill in `seq` (per channel) themselves.
   void publishState(int vehicle, pfc_lcm::vehicle_state_t state);

@@ -25,6 +25,9 @@ struct LockstepConfig {
   double startup_resend = 0.2;    // s wall: step 0 is re-sent to vehicles that came up late
   double real_time_factor = 0.0;  // pacing target; 0 = as fast as lockstep allows
   double end_time = 0.0;          // s sim time after which the world stops (0 = never)
+  /// world_restart: the file the world writes its checkpoint to when it stops for the fault
+  /// (the world nodelet's ~checkpoint_file, not in the YAML). Required by that fault.
+  std::string checkpoint_file;
 
   /// Reads the keys above from `r`; throws ParameterError naming a bad key.
   static LockstepConfig fromYaml(const ParameterReader& r);
@@ -70,8 +73,12 @@ struct LockstepOutcome {
   int8_t state = pfc_lcm::world_status_t::STOPPED_SHUTDOWN;
   std::string reason;
   double overall_real_time_factor = 0.0;  // sim time / wall time since the first step began
-  /// A loud stop (timeout, error): anything but STOPPED_SHUTDOWN.
-  bool failed() const { return state != pfc_lcm::world_status_t::STOPPED_SHUTDOWN; }
+  /// A loud stop (timeout, error): anything but STOPPED_SHUTDOWN and STOPPED_FOR_RESTART.
+  bool failed() const {
+    return state != pfc_lcm::world_status_t::STOPPED_SHUTDOWN && !stoppedForRestart();
+  }
+  /// world_restart: the world wrote its checkpoint and stopped; a restored world continues.
+  bool stoppedForRestart() const { return state == pfc_lcm::world_status_t::STOPPED_FOR_RESTART; }
 };
 
 /// What the world thread reports while it runs; every call comes from the thread in run().
@@ -123,6 +130,7 @@ struct LockstepStatus {
   std::vector<WorldVehicleCounters> link;
   std::vector<LinkFaultCounters> link_faults;
   uint64_t unknown_vehicle_commands = 0;
+  uint64_t world_restarts = 0;  // world_restart: restores this run went through (this one's too)
 };
 
 /// The MuJoCo world as the vehicles' hardware, run over the LCM link (the protocol is in
@@ -135,7 +143,12 @@ struct LockstepStatus {
 ///   stack_restart: a vehicle's states are withheld in the window (not awaited), the window is
 ///     stepped at most at real time (the restart of a process takes wall time: the harness's
 ///     kill lands in the window), and the first step after it is re-sent to that vehicle like
-///     step 0 until the new stack answers it.
+///     step 0 until the new stack answers it;
+///   world_restart at step k (the first step at or after the fault's start): once every answer
+///     to k is in and applied, the world writes a checkpoint (the MujocoWorld's, this runner's
+///     and the server's sequence numbers) to config.checkpoint_file and stops with
+///     STOPPED_FOR_RESTART; a new world restored from it (restoreFrom) goes on with k -> k+1,
+///     no start-up handshake, the streams' sequence numbers continuing.
 /// What answers a step is LcmWorldServer's business (today: a command whose `step` is k); the
 /// runner only asks it whether every vehicle answered, so a stricter answer (e.g. one computed
 /// through the whole vehicle chain from state k) changes the server and the bridge, not this.
@@ -151,6 +164,16 @@ class LockstepWorld {
   /// (checked once per step and per start-up re-send). Publishes world_status on LCM: RUNNING
   /// once a second, and the final state with the reason. Call once.
   LockstepOutcome run(const std::function<bool()>& keep_running);
+
+  /// world_restart: continue from a checkpoint written by a world of the same config that
+  /// stopped for the fault (before run()). Throws sim::CheckpointError naming the problem (a
+  /// missing, truncated or corrupt file, another scene, another vehicle count); the world and
+  /// the server are then unchanged.
+  void restoreFrom(const std::string& path);
+  /// The checkpoint this runner writes at a world_restart (also for tests): the framed
+  /// bytes of world_checkpoint.h, holding the world's own checkpoint.
+  std::vector<std::uint8_t> linkCheckpoint() const;
+  void restoreLinkCheckpoint(const std::uint8_t* data, std::size_t size);
 
   /// Thread-safe copy of the latest numbers.
   LockstepStatus status() const;
@@ -170,6 +193,7 @@ class LockstepWorld {
   void publishStatus(int8_t state, const std::string& detail);
   void snapshot();
   bool endTimeReached() const;
+  bool worldRestartBetween(double before, double after) const;
   LockstepOutcome stop(int8_t state, const std::string& why);
 
   sim::MujocoWorld* world_;
@@ -198,6 +222,8 @@ class LockstepWorld {
   bool restart_pacing_ = false;
   double run_start_sim_ = 0.0;
   bool running_ = false;
+  bool restored_ = false;  // restoreFrom: the first step's answers are already applied
+  uint64_t world_restarts_ = 0;
 
   mutable std::mutex status_mutex_;
   LockstepStatus status_;

@@ -29,6 +29,19 @@ class SequenceTracker {
     backward_run_ = 0;
   }
 
+  /// A restored world continues the stream it saw before its restart (world_restart): as if
+  /// `last` had been the latest message, with the counters it had then.
+  void resume(bool started, int64_t last, uint64_t gaps, uint64_t missed_total, uint64_t repeated,
+              uint64_t restarts) {
+    started_ = started;
+    last_ = last;
+    backward_run_ = 0;
+    gaps_ = gaps;
+    missed_total_ = missed_total;
+    repeated_ = repeated;
+    restarts_ = restarts;
+  }
+
   bool started() const { return started_; }
   int64_t last() const { return last_; }
   /// Messages missed by the latest kGap.

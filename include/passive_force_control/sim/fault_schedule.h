@@ -23,6 +23,8 @@ enum class FaultKind {
   kWireSnag,         // the payload end of wire `target` is held where it was for `duration` s
   kStackRestart,     // the target's stack restarts: states withheld for `duration` s, then the
                      // world waits for the new stack's first answer (a start-up handshake)
+  kWorldRestart,     // the world's process stops at `start` with a checkpoint and is restored
+                     // from it after `duration` s of wall time (bridge::LockstepWorld)
 };
 
 const char* toString(FaultKind kind);
@@ -61,6 +63,8 @@ constexpr double kMaxSnag = 60.0;
 /// The longest stack_restart window (s): the world's autopilot holds 2 s, then descends at
 /// 0.3 m/s; a longer window only measures the descent.
 constexpr double kMaxStackRestart = 30.0;
+/// The longest world_restart outage (s wall): the vehicles' stacks wait for the world that long.
+constexpr double kMaxWorldRestart = 30.0;
 /// Whether a fault acts on a wire (its target names a tendon) rather than on a vehicle.
 inline bool targetsWire(FaultKind kind) {
   return kind == FaultKind::kWireBreak || kind == FaultKind::kWireSnag;
