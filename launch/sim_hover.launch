@@ -59,6 +59,7 @@
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="record_bag" value="$(arg out_dir)/world.bag"/>
+    <arg name="checkpoint_file" value="$(arg out_dir)/world.checkpoint"/>
     <arg name="record_topics" value="/ground_truth/$(arg mav_name)/odometry:nav_msgs/Odometry
       /ground_truth/$(arg mav_name)/external_wrench:geometry_msgs/WrenchStamped"/>
   </include>

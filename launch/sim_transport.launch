@@ -52,6 +52,7 @@
     <arg name="rviz" value="$(arg rviz)"/>
     <arg name="real_time_factor" value="$(arg real_time_factor)"/>
     <arg name="record_bag" value="$(arg out_dir)/world.bag"/>
+    <arg name="checkpoint_file" value="$(arg out_dir)/world.checkpoint"/>
     <arg name="record_topics" value="/ground_truth/payload/pose:geometry_msgs/PoseStamped
       /ground_truth/wire_tensions:std_msgs/Float64MultiArray
       /ground_truth/firefly1/odometry:nav_msgs/Odometry /ground_truth/firefly2/odometry:nav_msgs/Odometry

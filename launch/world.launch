@@ -18,11 +18,12 @@
   <arg name="mismatch_thrust_constant" default="" doc="fraction in (-0.5, 0.5): true thrust constant = nominal*(1+f)"/>
   <arg name="payload_mass" default="" doc="kg, the scene's payload body (refused without one); empty keeps the scene's"/>
   <arg name="wire_length" default="" doc="m, every wire the scene lists (refused without one); empty keeps the scene's"/>
-  <arg name="fault" default="" doc="one injected fault (docs/faults.md): gust, rotor_efficiency, rotor_failure, odometry_dropout, odometry_jump, wire_break, lcm_loss, lcm_delay, wind, wire_snag; empty = the scene's faults only"/>
+  <arg name="fault" default="" doc="one injected fault (docs/faults.md): gust, rotor_efficiency, rotor_failure, odometry_dropout, odometry_jump, wire_break, lcm_loss, lcm_delay, wind, wire_snag, stack_restart, world_restart; empty = the scene's faults only"/>
   <arg name="fault_start" default="" doc="s of sim time; empty = 0"/>
   <arg name="fault_duration" default="" doc="s; empty or 0 = permanent"/>
   <arg name="fault_magnitude" default="" doc="N (gust), fraction (rotor_efficiency, lcm_loss), m (odometry_jump), s (lcm_delay), m/s (wind, along +x from the launch line)"/>
   <arg name="fault_target" default="" doc="vehicle (or wire for wire_break, wire_snag); empty = the first"/>
+  <arg name="checkpoint_file" default="" doc="world_restart: the world's checkpoint at the fault (the sim launches: OUT/world.checkpoint)"/>
   <arg name="lockstep" default="true"/>
   <arg name="real_time_factor" default="0" doc="pacing target; 0 = as fast as lockstep allows (needs > 0 without lockstep)"/>
   <arg name="end_time" default="0" doc="s of sim time after which the world stops; 0 = never"/>
@@ -50,6 +51,7 @@
     <param name="real_time_factor" value="$(arg real_time_factor)"/>
     <param name="end_time" value="$(arg end_time)"/>
     <param name="lcm_url" value="$(arg lcm_url)"/>
+    <param name="checkpoint_file" value="$(arg checkpoint_file)"/>
     <param name="allow_network" value="$(arg allow_network)"/>
     <param if="$(eval mismatch != '')" name="mismatch" type="double" value="$(arg mismatch)"/>
     <param if="$(eval mismatch_mass != '')" name="mismatch_mass" type="double" value="$(arg mismatch_mass)"/>

@@ -84,6 +84,10 @@ class MujocoWorldNodelet : public nodelet::Nodelet, public bridge::LockstepListe
     pnh.param("real_time_factor", run.real_time_factor, run.real_time_factor);
     pnh.param("end_time", run.end_time, run.end_time);
     pnh.param("shutdown_on_failure", config_.shutdown_on_failure, config_.shutdown_on_failure);
+    // world_restart (docs/faults.md): where the world writes its checkpoint at the fault, and
+    // (set by the driver for the reload) the checkpoint a new world continues from.
+    pnh.param<std::string>("checkpoint_file", run.checkpoint_file, "");
+    pnh.setParam("stopped_for_restart", false);
     run.validate();
     world_frame_ = nodelet_support::resolveWorldFrame(pnh);
 
@@ -125,6 +129,12 @@ class MujocoWorldNodelet : public nodelet::Nodelet, public bridge::LockstepListe
                                                              world_config.autopilot.max_yaw_rate);
     server_ = std::make_unique<bridge::LcmWorldServer>(server_config);
     core_ = std::make_unique<bridge::LockstepWorld>(world_.get(), server_.get(), run, this);
+    std::string restore;
+    if (pnh.getParam("restore_checkpoint", restore) && !restore.empty()) {
+      core_->restoreFrom(restore);  // CheckpointError: refused, the world does not start
+      NODELET_INFO("MujocoWorld: world_restart: restored %s at t = %.3f s (step %lu)",
+                   restore.c_str(), world_->time(), static_cast<unsigned long>(world_->step()));
+    }
     NODELET_INFO(
         "MujocoWorld: scene %s, %d vehicle(s), seed %lu, estimator %s (%s), mismatch mass %+.3f "
         "inertia %+.3f thrust_constant %+.3f, %s, LCM %s",
@@ -141,6 +151,15 @@ class MujocoWorldNodelet : public nodelet::Nodelet, public bridge::LockstepListe
   void run() {
     const bridge::LockstepOutcome end =
         core_->run([this] { return world_thread_.running() && ros::ok(); });
+    if (end.stoppedForRestart()) {
+      // Not a failure: the driver unloads this nodelet and loads a restored one.
+      NODELET_WARN("MujocoWorld: %s; stopped for the restart at t = %.3f s", end.reason.c_str(),
+                   world_->time());
+      getPrivateNodeHandle().setParam("stopped_at_step", static_cast<int>(world_->step()));
+      getPrivateNodeHandle().setParam("stopped_for_restart", true);
+      diagnostics_->forceUpdate();
+      return;
+    }
     if (!end.failed()) {
       NODELET_INFO("MujocoWorld: %s; %.2f s simulated, overall real_time_factor %.1f",
                    end.reason.c_str(), world_->time(), end.overall_real_time_factor);
@@ -220,6 +239,8 @@ class MujocoWorldNodelet : public nodelet::Nodelet, public bridge::LockstepListe
     const bridge::LockstepStatus s = core_->status();
     if (s.stopped && s.outcome.failed()) {
       stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, s.outcome.reason);
+    } else if (s.stopped && s.outcome.stoppedForRestart()) {
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, s.outcome.reason);
     } else {
       stat.summary(diagnostic_msgs::DiagnosticStatus::OK,
                    s.stopped ? s.outcome.reason : std::string("running"));
@@ -233,6 +254,7 @@ class MujocoWorldNodelet : public nodelet::Nodelet, public bridge::LockstepListe
     stat.add("failsafe_activations", s.world.failsafe_activations);
     stat.add("mujoco_warnings", s.world.mujoco_warnings);
     stat.add("unknown_vehicle_commands", s.unknown_vehicle_commands);
+    stat.add("world_restarts", s.world_restarts);
     for (std::size_t i = 0; i < s.link.size(); ++i) {
       const bridge::WorldVehicleCounters& v = s.link[i];
       const std::string p = world_->vehicleNames()[i] + "/";
