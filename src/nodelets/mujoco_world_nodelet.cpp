@@ -132,6 +132,7 @@ class MujocoWorldNodelet : public nodelet::Nodelet, public bridge::LockstepListe
     std::string restore;
     if (pnh.getParam("restore_checkpoint", restore) && !restore.empty()) {
       core_->restoreFrom(restore);  // CheckpointError: refused, the world does not start
+      restored_ = true;
       NODELET_INFO("MujocoWorld: world_restart: restored %s at t = %.3f s (step %lu)",
                    restore.c_str(), world_->time(), static_cast<unsigned long>(world_->step()));
     }
@@ -149,12 +150,22 @@ class MujocoWorldNodelet : public nodelet::Nodelet, public bridge::LockstepListe
 
   // --- world thread ----------------------------------------------------------------------------
   void run() {
+    if (restored_) waitForRestoredSubscribers();
     const bridge::LockstepOutcome end =
         core_->run([this] { return world_thread_.running() && ros::ok(); });
     if (end.stoppedForRestart()) {
       // Not a failure: the driver unloads this nodelet and loads a restored one.
       NODELET_WARN("MujocoWorld: %s; stopped for the restart at t = %.3f s", end.reason.c_str(),
                    world_->time());
+      // Who listened: the restored world waits for as many before it steps (below).
+      std::vector<std::string> topics;
+      std::vector<int> counts;
+      for (const auto& [topic, count] : truth_->subscriberCounts()) {
+        topics.push_back(topic);
+        counts.push_back(count);
+      }
+      getPrivateNodeHandle().setParam("restart_subscriber_topics", topics);
+      getPrivateNodeHandle().setParam("restart_subscriber_counts", counts);
       getPrivateNodeHandle().setParam("stopped_at_step", static_cast<int>(world_->step()));
       getPrivateNodeHandle().setParam("stopped_for_restart", true);
       diagnostics_->forceUpdate();
@@ -169,6 +180,41 @@ class MujocoWorldNodelet : public nodelet::Nodelet, public bridge::LockstepListe
                   static_cast<unsigned long>(world_->step()), end.reason.c_str());
     diagnostics_->forceUpdate();
     fail();
+  }
+
+  /// world_restart: the restored world steps at once (no handshake), so its new publishers
+  /// (/clock, ground truth) must first be connected to the subscribers the stopped world had,
+  /// or the first steps' /clock and truth would be lost. /clock is re-sent at the checkpoint's
+  /// time meanwhile. Wall time only: nothing in sim time depends on it.
+  void waitForRestoredSubscribers() {
+    ros::NodeHandle& pnh = getPrivateNodeHandle();
+    std::vector<std::string> topics;
+    std::vector<int> counts;
+    pnh.getParam("restart_subscriber_topics", topics);
+    pnh.getParam("restart_subscriber_counts", counts);
+    const double timeout = pnh.param("restore_connect_timeout", 10.0);
+    const ros::WallTime start = ros::WallTime::now();
+    std::string missing;
+    while (world_thread_.running() && ros::ok()) {
+      missing.clear();
+      for (const auto& [topic, count] : truth_->subscriberCounts()) {
+        for (std::size_t i = 0; i < topics.size() && i < counts.size(); ++i) {
+          if (topics[i] == topic && count < counts[i]) {
+            missing += (missing.empty() ? "" : ", ") + topic;
+          }
+        }
+      }
+      if (missing.empty() || (ros::WallTime::now() - start).toSec() > timeout) break;
+      truth_->publishClock(world_->time());
+      ros::WallDuration(0.05).sleep();
+    }
+    if (!missing.empty()) {
+      NODELET_WARN("MujocoWorld: world_restart: %s not reconnected after %.1f s, stepping on",
+                   missing.c_str(), timeout);
+    } else {
+      NODELET_INFO("MujocoWorld: world_restart: subscribers back after %.2f s wall",
+                   (ros::WallTime::now() - start).toSec());
+    }
   }
 
   void onTime(const sim::MujocoWorld& world) override { truth_->publishClock(world.time()); }
@@ -285,6 +331,7 @@ class MujocoWorldNodelet : public nodelet::Nodelet, public bridge::LockstepListe
   }
 
   WorldNodeletConfig config_;
+  bool restored_ = false;  // world_restart: continues a checkpoint (run: wait for subscribers)
   std::string world_frame_ = "world";
   std::unique_ptr<sim::MujocoWorld> world_;
   std::unique_ptr<bridge::LcmWorldServer> server_;

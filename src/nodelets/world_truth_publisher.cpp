@@ -73,6 +73,24 @@ void WorldTruthPublisher::publishClock(double time) {
   clock_pub_.publish(rosgraph_msgs::ClockConstPtr(clock));
 }
 
+std::vector<std::pair<std::string, int>> WorldTruthPublisher::subscriberCounts() const {
+  std::vector<std::pair<std::string, int>> counts;
+  const auto add = [&counts](const ros::Publisher& pub) {
+    if (pub) counts.emplace_back(pub.getTopic(), static_cast<int>(pub.getNumSubscribers()));
+  };
+  for (const ros::Publisher* pub :
+       {&clock_pub_, &payload_pub_, &tensions_pub_, &tensions_instant_pub_}) {
+    add(*pub);
+  }
+  for (const VehiclePublishers& p : vehicle_pubs_) {
+    for (const ros::Publisher* pub :
+         {&p.odometry, &p.wrench, &p.wrench_instant, &p.contact, &p.force_sensor}) {
+      add(*pub);
+    }
+  }
+  return counts;
+}
+
 void WorldTruthPublisher::publish(const sim::MujocoWorld& world) {
   const sim::GroundTruth& truth = world.groundTruth();
   const ros::Time stamp = rosTime(truth.time);

@@ -10,6 +10,7 @@
 #include <cstdint>
 #include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "passive_force_control/sim/mujoco_world.h"
@@ -29,6 +30,9 @@ class WorldTruthPublisher {
   WorldTruthPublisher(ros::NodeHandle& nh, const sim::MujocoWorld& world, std::string frame,
                       double marker_rate);
   void publishClock(double time);
+  /// Every advertised topic with its current subscriber count (world_restart: a restored
+  /// world waits until its topics have the subscribers the stopped one had).
+  std::vector<std::pair<std::string, int>> subscriberCounts() const;
   /// The current ground truth, tf, and (rate-limited, only with a subscriber) the markers.
   void publish(const sim::MujocoWorld& world);
 
