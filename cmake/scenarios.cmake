@@ -39,7 +39,7 @@ if(CATKIN_ENABLE_TESTING)
         PROPERTIES RUN_SERIAL TRUE)
     endforeach()
     # Faults in the closed loop (docs/faults.md): short hovers and a transport with a wire break.
-    foreach(test dropout lcm_loss rotor_80 gust wind wire_break stack_restart)
+    foreach(test dropout lcm_loss rotor_80 gust wind wire_break stack_restart world_restart)
       add_rostest(test/sim_fault_${test}.test DEPENDENCIES ${PFC_SCENARIO_NODELETS})
       set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_sim_fault_${test}.test
         PROPERTIES RUN_SERIAL TRUE)

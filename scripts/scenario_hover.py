@@ -27,6 +27,7 @@ from pfc_scenario import plots
 from pfc_scenario import restart
 from pfc_scenario import scene
 from pfc_scenario import stack
+from pfc_scenario import world_restart
 
 TAG = "hover"
 # What the vehicle manager subscribes once the MPC-only stack is up (MPC, hardware bridge).
@@ -137,6 +138,8 @@ class Driver:
         # stack_restart: the harness kills the vehicle's manager at the fault's start.
         self.restarter = restart.StackRestarter(self.faults, self.mav, self.out_dir, TAG,
                                                 rospy.get_param("~stack_restart_signal", "INT"))
+        # world_restart: the harness reloads the world nodelet from its checkpoint.
+        self.world_restarter = world_restart.WorldRestarter(self.faults, TAG)
         # ~fault_only: end the run at the fault's evaluation end (no step, no pull: rostests).
         self.fault_only = bool(rospy.get_param("~fault_only", False))
         if self.fault_window is not None:
@@ -172,7 +175,8 @@ class Driver:
     def run(self):
         outputs.clear_stale_metrics(self.out_dir)
         ran = stack.fly_planned(TAG, [self.mav], self.inputs, {self.mav: [self.traj_pub]},
-                                self.plan, on_tick=self.restarter.on_tick)
+                                self.plan, on_tick=world_restart.chain(
+                                    self.restarter.on_tick, self.world_restarter.on_tick))
         if ran is None:
             return
         plan, rtf = ran
@@ -228,6 +232,10 @@ class Driver:
         m.update(fault_outcome.log_completeness(
             [t], [t_e], self.takeoff_start, t[-1],
             fault_outcome.state_gap_window(self.faults, t[-1])))
+        if world_restart.world_restart_faults(self.faults):
+            m["world_restart_count"] = float(len(self.world_restarter.log))
+            m["world_restart_down_s"] = (max(d for _, d in self.world_restarter.log)
+                                         if self.world_restarter.log else float("nan"))
         restarts = restart.restart_faults(self.faults, self.mav)
         if restarts:
             # The restarted stack's first odometry stamp

@@ -22,6 +22,7 @@ from pfc_scenario import payload
 from pfc_scenario import plots
 from pfc_scenario import restart
 from pfc_scenario import stack
+from pfc_scenario import world_restart
 from pfc_scenario import trajectory as ptraj
 from pfc_scenario import transport_plan
 from pfc_scenario.transport_plan import Schedule, admittance_stiffness_z, load_config
@@ -34,7 +35,7 @@ STACK_INPUTS = ("desired_trajectory", "rotor_speeds", "external_wrench", "refere
 
 
 
-def fly(cfg, names, restarter=None):
+def fly(cfg, names, restarter=None, world_restarter=None):
     """Connects a latched trajectory publisher to every vehicle's stack, loads the world, plans
     from its state at t = 0 and sends every vehicle's whole profile as one trajectory stamped on
     sim time (the stacks answer no step before it has come, so no input depends on wall-clock
@@ -56,7 +57,9 @@ def fly(cfg, names, restarter=None):
                 restarter.set_plan(name, pubs[name], message)
             pubs[name].publish(message)
         if not stack.run_until(schedule.end + 1.0, world, TAG,
-                               on_tick=restarter.on_tick if restarter is not None else None):
+                               on_tick=world_restart.chain(
+                                   restarter.on_tick if restarter is not None else None,
+                                   world_restarter.on_tick if world_restarter else None)):
             return None
         return schedule
 
@@ -267,7 +270,9 @@ def main():
     # target is the world's first vehicle, the master).
     restarter = restart.StackRestarter(faults, names[0], out_dir, TAG,
                                        rospy.get_param("~stack_restart_signal", "INT"))
-    schedule = fly(cfg, names, restarter)
+    # world_restart: the harness reloads the world nodelet from its checkpoint.
+    world_restarter = world_restart.WorldRestarter(faults, TAG)
+    schedule = fly(cfg, names, restarter, world_restarter)
     if schedule is None:
         return 0
     logs, earlier = restart.flight_logs(out_dir, names, faults, names[0], restarter.crashed)

@@ -8,6 +8,8 @@
 # stack_restart kills the target's nodelet manager at the start (respawned by roslaunch; the
 # world withholds its states for 1 s, then waits for the new stack: docs/faults.md) with SIGINT (a
 # clean stop); stack_crash with SIGKILL (a crash: the first flight log is recovered by reindexing).
+# world_restart stops the world at the start with a checkpoint; the world nodelet is reloaded
+# from it after 2 s of wall time (nothing changes in sim time).
 scenarios: [hover, transport]
 seeds: [1]
 timeout: 900
@@ -123,3 +125,8 @@ cases:
     fault_duration: 1.0
     fault_target: {hover: firefly1, transport: firefly2}
     stack_restart_signal: KILL
+  world_restart_2s:
+    scenario_config: {transport: "{package}/config/scenarios/transport_faults.yaml"}
+    fault: world_restart
+    fault_start: {hover: 7.0, transport: 10.5}
+    fault_duration: 2.0

@@ -57,6 +57,17 @@ def fault_name(faults):
     return "+".join(str(f.get("name")) for f in faults) if faults else "none"
 
 
+# Faults whose duration is wall time: nothing happens in sim time (world_restart's outage).
+WALL_CLOCK_FAULTS = ("world_restart",)
+
+
+def sim_duration(f):
+    """The fault's duration in sim time [s]: 0 for a wall-clock fault."""
+    if str(f.get("name")) in WALL_CLOCK_FAULTS:
+        return 0.0
+    return float(f.get("duration", 0.0) or 0.0)
+
+
 def fault_window(faults, run_end):
     """(start, end) of the faults [s]: the earliest start and the latest end, a permanent fault
     (duration 0) and a wire break ending at its start (their effect persists: recovery is judged
@@ -64,8 +75,7 @@ def fault_window(faults, run_end):
     if not faults:
         return None
     start = min(float(f.get("start", 0.0)) for f in faults)
-    end = max(float(f.get("start", 0.0)) + float(f.get("duration", 0.0) or 0.0)
-              for f in faults)
+    end = max(float(f.get("start", 0.0)) + sim_duration(f) for f in faults)
     return start, min(max(end, start), run_end)
 
 

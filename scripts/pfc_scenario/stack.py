@@ -167,13 +167,51 @@ def start_world_from_params(tag):
     return start_world(manager, rospy.get_param("~world_nodelet", "mujoco_world"))
 
 
+class WorldLoader:
+    """The world nodelet's loader process, replaceable (world_restart loads the world again
+    with a new loader): poll, returncode, send_signal, wait and kill act on the current one."""
+
+    def __init__(self, process):
+        self.process = process
+
+    def replace(self, process):
+        self.process = process
+
+    def poll(self):
+        return self.process.poll()
+
+    @property
+    def returncode(self):
+        return self.process.returncode
+
+    def send_signal(self, sig):
+        self.process.send_signal(sig)
+
+    def wait(self, timeout=None):
+        return self.process.wait(timeout=timeout)
+
+    def kill(self):
+        self.process.kill()
+
+
+_current_world = None
+
+
+def current_world():
+    """The WorldLoader of the running loaded_world context (None outside one)."""
+    return _current_world
+
+
 @contextlib.contextmanager
 def loaded_world(tag, recorder=None, recorded_topics=(), wait_for_clock=True):
     """Context of a run: loads the world (start_world_from_params), waits until sim time runs
     (unless wait_for_clock is False: a world that waits at its first steps for the scenario's
     input) and `recorder` has a live connection on each of `recorded_topics` (each connects on
-    its own), yields the loader process and unloads the world on the way out, also on errors."""
-    world = start_world_from_params(tag)
+    its own), yields the loader (a WorldLoader, also current_world()) and unloads the world on
+    the way out, also on errors."""
+    global _current_world
+    world = WorldLoader(start_world_from_params(tag))
+    _current_world = world
     try:
         if wait_for_clock:
             bag.wait_for_sim_time()
@@ -181,6 +219,7 @@ def loaded_world(tag, recorder=None, recorded_topics=(), wait_for_clock=True):
             wait_until_connected(recorder, topic)
         yield world
     finally:
+        _current_world = None
         stop_world(world)
 
 
