@@ -105,6 +105,7 @@ pfc_add_benchmark(bench_model SOURCES benchmarks/bench_model.cpp LIBRARIES pfc_m
 add_library(pfc_nodelet_support
   src/nodelet_support/nodelet_support.cpp
   src/nodelet_support/odometry_conversion.cpp
+  src/nodelet_support/parameter_writer.cpp
   src/nodelet_support/shared_callback_queue.cpp
   src/nodelet_support/trajectory_conversion.cpp)
 target_link_libraries(pfc_nodelet_support PUBLIC pfc_model ${catkin_LIBRARIES})

@@ -33,6 +33,7 @@
 #include "passive_force_control/model/quaternion_utils.h"
 #include "passive_force_control/nodelet_support/nodelet_support.h"
 #include "passive_force_control/nodelet_support/odometry_conversion.h"
+#include "passive_force_control/nodelet_support/parameter_writer.h"
 #include "passive_force_control/nodelet_support/shared_callback_queue.h"
 #include "passive_force_control/nodelet_support/trajectory_conversion.h"
 
@@ -158,7 +159,8 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
 
   // The calibration in use is on the parameter server: stored when one completes, removed when
   // the FSM stops using it (landed, collision; ~disengage and ~recalibrate in onCommand), so a
-  // restart resumes only what was in use. One XML-RPC call per such event (not per step).
+  // restart resumes only what was in use. One XML-RPC call per such event (not per step), made
+  // by parameter_writer_'s thread.
   void keepCalibration(const admittance::AdmittanceWrenchOutcome& o, const ros::Time& stamp) {
     for (int i = 0; i < o.transition_count; ++i) {
       const admittance::AdmittanceTransition t = o.transitions[i];
@@ -179,7 +181,9 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
     entry["offset"] = offset;
     entry["run_id"] = run_id_;
     entry["time"] = stamp.toSec();
-    getPrivateNodeHandle().setParam(kCalibrationParam, entry);  // one call: never half written
+    // One call (never half written), on the writer's thread: not a blocking XML-RPC call to
+    // the master inside the chain's callback.
+    parameter_writer_.set(getPrivateNodeHandle().resolveName(kCalibrationParam), entry);
     calibration_stored_ = true;
     NODELET_INFO("AdmittanceController %s: calibration of t = %.2f s stored in ~%s (run %s)",
                  mav_.c_str(), stamp.toSec(), kCalibrationParam, run_id_.c_str());
@@ -187,7 +191,7 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
 
   void forgetCalibration(const char* why) {
     if (!calibration_stored_) return;
-    getPrivateNodeHandle().deleteParam(kCalibrationParam);
+    parameter_writer_.erase(getPrivateNodeHandle().resolveName(kCalibrationParam));
     calibration_stored_ = false;
     NODELET_INFO("AdmittanceController %s: stored calibration removed from ~%s (%s)", mav_.c_str(),
                  kCalibrationParam, why);
@@ -374,6 +378,7 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
   std::vector<ros::ServiceServer> services_;
   ros::Timer watchdog_;
   std::unique_ptr<support::ComponentDiagnostics> diagnostics_;
+  support::ParameterWriter parameter_writer_;  // last: destroyed first, its queue drained
 };
 
 }  // namespace passive_force_control

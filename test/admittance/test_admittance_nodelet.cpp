@@ -159,6 +159,16 @@ class AdmittanceNodeletTest : public ::testing::Test {
   double t_ = 100.0;
 };
 
+/// Waits (at most 2 s of wall time) until ~calibration is on the parameter server or gone.
+bool storedCalibrationIs(bool present) {
+  const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(2.0);
+  while (ros::param::has("admittance_controller/calibration") != present) {
+    if (ros::WallTime::now() > deadline) return false;
+    ros::WallDuration(0.01).sleep();
+  }
+  return true;
+}
+
 TEST_F(AdmittanceNodeletTest, ReferenceMovesAsTheCoreSaysAndBadInputIsCounted) {
   // Idle: the force is ignored, the reference is the desired pose.
   for (int i = 0; i < 20; ++i) stepBoth(Eigen::Vector4d(3.0, 0, 0, 0));
@@ -173,9 +183,11 @@ TEST_F(AdmittanceNodeletTest, ReferenceMovesAsTheCoreSaysAndBadInputIsCounted) {
   ASSERT_EQ(core_->fsm().state(), admittance::AdmittanceState::kEngaged);
   ASSERT_TRUE(waitForStatus([](const AdmittanceStatus& s) { return s.state == s.ENGAGED; }));
   EXPECT_NEAR(last_status_->wrench_offset[0], 0.3, 1e-12);
-  // The completed calibration is on the parameter server, for a restarted stack.
+  // The completed calibration is on the parameter server, for a restarted stack (written by
+  // the nodelet's parameter writer thread, off the chain's callback: allow it a moment).
   {
     XmlRpc::XmlRpcValue entry;
+    ASSERT_TRUE(storedCalibrationIs(true));
     ASSERT_TRUE(ros::param::get("admittance_controller/calibration", entry));
     ASSERT_EQ(entry["offset"].size(), 4);
     for (int i = 0; i < 4; ++i)
@@ -299,7 +311,7 @@ TEST_F(AdmittanceNodeletTest, ReferenceMovesAsTheCoreSaysAndBadInputIsCounted) {
   ASSERT_EQ(core_->fsm().state(), admittance::AdmittanceState::kCollision);
   ASSERT_TRUE(waitForStatus([](const AdmittanceStatus& s) { return s.state == s.COLLISION; }));
   // No longer in use: a restart must not resume it (nor leave collision mode by it).
-  EXPECT_FALSE(ros::param::has("admittance_controller/calibration"));
+  EXPECT_TRUE(storedCalibrationIs(false));
   EXPECT_NEAR(references_[ros::Time(t_)]->pose.position.y, -1.9 + 0.8, 1e-9);
   EXPECT_TRUE(call("engage", false));  // refused in collision mode
   EXPECT_TRUE(call("reset"));
