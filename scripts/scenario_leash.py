@@ -17,6 +17,10 @@ recorders and, from them only, writes DIR/metrics.json, DIR/leash.csv and DIR/le
   errors, ~2 cm RMS in the imperfect world) averages out of it;
 - drift_endpoints_after_release_m: the same from 1 s means at the window's two ends (the earlier
   definition; it is dominated by that wander in the imperfect world);
+- drift_after_release_estimate_m, estimate_error_drift_after_release_m: the same trend of the
+  position the stack flies on (its state estimate: the stack's own drift) and of that estimate's
+  error (estimate - truth: the sensor's drift, e.g. the VI random walk); the true drift is their
+  vector sum;
 plus the supporting numbers (reference drift, altitude change, peak tension, engagement).
 
 The drag timing and the hand path come from the hand actor's profile in the world config (the
@@ -93,6 +97,8 @@ def analyse(bag_path, mav, hand, observe, out_dir, end_time):
     topics = pbag.vehicle_topics(mav)
     extractors = pbag.vehicle_extractors(topics, lambda m: [m.state, float(m.stale_wrench)])
     extractors["/ground_truth/wire_tensions"] = lambda m: [max(m.data) if len(m.data) else 0.0]
+    flown = "/%s/odometry" % mav  # the state estimate the stack flies on (VI or mocap stand-in)
+    extractors[flown] = pbag.position_xyz
     data = pbag.read_topics(bag_path, extractors, until=end_time)
     t_truth, p_truth = data[topics.odometry]
     if len(t_truth) < 100:
@@ -108,6 +114,7 @@ def analyse(bag_path, mav, hand, observe, out_dir, end_time):
         return pbag.resample_or_nan(*data[topic], t, cols)
 
     ref = res(topics.reference, 3)
+    p_flown = res(flown, 3)
     f_est = res(topics.wrench, 3)
     f_true = res(topics.true_wrench, 3)
     t_status, v_status = data[topics.status]
@@ -138,8 +145,16 @@ def analyse(bag_path, mav, hand, observe, out_dir, end_time):
     drift_endpoints = float(np.linalg.norm(p_end_mean - p_rel_mean))
     after = (t >= hand.release) & (t <= t_end)
     basis = np.vstack([t[after] - hand.release, np.ones(np.count_nonzero(after))]).T
-    trend = np.linalg.lstsq(basis, p[after], rcond=None)[0][0]  # m/s per axis
-    drift = float(np.linalg.norm(trend) * observe)
+
+    def drift_of(series):
+        """|least-squares linear trend| over the window times its length [m]."""
+        rows = after & np.all(np.isfinite(series), axis=1)
+        if np.count_nonzero(rows) < 2:
+            return float("nan")
+        fit = np.linalg.lstsq(basis[rows[after]], series[rows], rcond=None)[0][0]  # m/s per axis
+        return float(np.linalg.norm(fit) * observe)
+
+    drift = drift_of(p)
     max_excursion = float(np.max(np.linalg.norm(p[after] - p_release, axis=1)))
     ref_rel = value_at(ref, hand.release)
     ref_end = value_at(ref, t_end)
@@ -151,6 +166,10 @@ def analyse(bag_path, mav, hand, observe, out_dir, end_time):
         "displacement_error_m": displacement_error,
         "drift_after_release_m": drift,
         "drift_endpoints_after_release_m": drift_endpoints,
+        # The true drift is the sum of these two: the stack's own, on the position it flies on
+        # (what the controller holds), and the state estimate's error trend (the sensor's).
+        "drift_after_release_estimate_m": drift_of(p_flown),
+        "estimate_error_drift_after_release_m": drift_of(p_flown - p),
         "max_excursion_after_release_m": max_excursion,
         "reference_drift_after_release_m": float(np.linalg.norm(ref_end - ref_rel)),
         "vehicle_displacement_x_m": float(veh_disp[0]),
