@@ -11,7 +11,7 @@ if(PFC_CLANGXX)
   add_test(NAME pfc_fuzz_short
     COMMAND ${CMAKE_COMMAND} -E env FUZZ_SECONDS=${PFC_FUZZ_SECONDS}
             FUZZ_BUILD_DIR=${CMAKE_BINARY_DIR}/fuzz bash ${PROJECT_SOURCE_DIR}/scripts/fuzz.sh)
-  set_tests_properties(pfc_fuzz_short PROPERTIES TIMEOUT 840)
+  set_tests_properties(pfc_fuzz_short PROPERTIES TIMEOUT 840 COST 50)
 else()
   message(STATUS "clang++-14 not found: no pfc_fuzz_short test (apt-get install clang-14 libfuzzer-14-dev)")
 endif()

@@ -32,18 +32,25 @@ if(CATKIN_ENABLE_TESTING)
   set_tests_properties(test_scenario_checks PROPERTIES
     ENVIRONMENT "PYTHONPATH=${PROJECT_SOURCE_DIR}/scripts")
   if(PFC_SCENARIO_STACK_BUILT)
+    # The closed loops run beside other tests: the world steps only when every vehicle's whole
+    # chain has answered (docs/bridge.md), so load slows them but does not change them (what
+    # pfc_determinism_transport checks). Each has its own LCM port and rostest its own master.
     foreach(test force_accuracy hover_mocap hover_vi landing leash transport wall_collision)
       add_rostest(test/sim_${test}.test DEPENDENCIES ${PFC_SCENARIO_NODELETS})
-      # A closed loop takes both cores: `make test` (ctest -j) runs it alone.
-      set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_sim_${test}.test
-        PROPERTIES RUN_SERIAL TRUE)
     endforeach()
     # Faults in the closed loop (docs/faults.md): short hovers and a transport with a wire break.
     foreach(test dropout lcm_loss rotor_80 gust wind wire_break stack_restart world_restart)
       add_rostest(test/sim_fault_${test}.test DEPENDENCIES ${PFC_SCENARIO_NODELETS})
+    endforeach()
+    # A restart is an outage in wall time (the stack's or the world's processes are down for
+    # it): these two run alone, so that load cannot stretch a respawn past their timeouts.
+    foreach(test stack_restart world_restart)
       set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_sim_fault_${test}.test
         PROPERTIES RUN_SERIAL TRUE)
     endforeach()
+    # The longest entries start first (ctest -j schedules by COST when it has no timings yet,
+    # as on a clean clone); the rest fill the other core around them.
+    set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_sim_transport.test PROPERTIES COST 30)
     # Bad starts of a driver (pfc_scenario.stack.start_positions): refused world, unknown vehicle.
     add_rostest(test/scenarios/start_positions.test DEPENDENCIES pfc_world_nodelet)
     # N + 1 ROS masters (world, four vehicles) beside rostest's own: alone as well.
@@ -62,6 +69,6 @@ if(CATKIN_ENABLE_TESTING)
               --arg scenario_config:=${PROJECT_SOURCE_DIR}/config/scenarios/transport_short.yaml
               --out ${CMAKE_BINARY_DIR}/determinism/transport)
     # Not RUN_SERIAL: what else ctest -j runs beside it only adds to the load it must not feel.
-    set_tests_properties(pfc_determinism_transport PROPERTIES TIMEOUT 900)
+    set_tests_properties(pfc_determinism_transport PROPERTIES TIMEOUT 900 COST 110)
   endif()
 endif()
