@@ -3,6 +3,7 @@
 // configuration for a world, as every lockstep test and benchmark sets them up.
 
 #include <string>
+#include <vector>
 
 #include "passive_force_control/bridge/lcm_world_server.h"
 #include "passive_force_control/bridge/message_checks.h"
@@ -24,6 +25,15 @@ inline WorldServerConfig worldServerConfig(const std::string& url, const sim::Mu
   wc.vehicles = world.vehicleNames();
   wc.limits = CommandLimits::forVehicle(world.nominalParameters(), 0.6, 3.0);
   return wc;
+}
+
+/// Appends the first vehicle's true position, velocity and orientation (x, y, z, w) to `log`:
+/// 10 numbers a step, what the bit-for-bit comparisons of the lockstep tests compare.
+inline void appendVehicleTruth(const sim::MujocoWorld& world, std::vector<double>* log) {
+  const auto& x = world.groundTruth().vehicles[0].state;
+  log->insert(log->end(), x.position.data(), x.position.data() + 3);
+  log->insert(log->end(), x.velocity.data(), x.velocity.data() + 3);
+  log->insert(log->end(), x.orientation.coeffs().data(), x.orientation.coeffs().data() + 4);
 }
 
 }  // namespace passive_force_control::bridge::test

@@ -4,84 +4,29 @@
 // way; lcm_delay applies the answers late. Every case runs twice with one seed: bit-identical.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstring>
 #include <memory>
-#include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
-#include "hover_test_controller.h"
+#include "hover_link_vehicle.h"
 #include "hover_world_setup.h"
 #include "lcm_test_util.h"
-#include "passive_force_control/bridge/lcm_vehicle_link.h"
 #include "passive_force_control/bridge/lockstep_world.h"
 #include "passive_force_control/sim/mujoco_world.h"
 
 namespace bridge = passive_force_control::bridge;
 namespace sim = passive_force_control::sim;
-using passive_force_control::bridge::test::HoverTestController;
-using passive_force_control::model::FireflyParameters;
+using passive_force_control::bridge::test::HoverLinkVehicle;
 
 namespace {
 
 constexpr int kSteps = 300;  // 3 s
 
-/// Answers every state with the hover controller's command and records the steps it got.
-class RecordingVehicle : public bridge::VehicleLinkListener {
- public:
-  RecordingVehicle(const std::string& url, const std::string& name)
-      : controller_(FireflyParameters().totalMass(), FireflyParameters().gravity) {
-    bridge::VehicleLinkConfig c;
-    c.url = url;
-    c.vehicle = name;
-    c.limits = bridge::CommandLimits::forVehicle(FireflyParameters(), 0.6, 3.0);
-    link_ = std::make_unique<bridge::LcmVehicleLink>(c, this);
-    controller_.setTarget(Eigen::Vector3d(0.2, -0.1, 1.8));
-    thread_ = std::thread([this] {
-      while (running_) link_->handle(0.01);
-    });
-  }
-  ~RecordingVehicle() override {
-    running_ = false;
-    thread_.join();
-  }
-  void onState(const pfc_lcm::vehicle_state_t& s) override {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      if (steps_.empty() || steps_.back() != s.step) steps_.push_back(s.step);  // not re-sends
-    }
-    const Eigen::Quaterniond q(s.orientation[0], s.orientation[1], s.orientation[2],
-                               s.orientation[3]);
-    const auto cmd =
-        controller_.compute(Eigen::Vector3d(s.position[0], s.position[1], s.position[2]),
-                            Eigen::Vector3d(s.velocity[0], s.velocity[1], s.velocity[2]), q);
-    link_->sendCommand({cmd.roll, cmd.pitch, cmd.yaw_rate, cmd.thrust}, s.stamp);
-  }
-  void onRotorSpeeds(const pfc_lcm::rotor_speeds_t&) override {}
-  void onLinkProblem(bridge::LinkProblem, const std::string&) override {}
-  std::vector<int64_t> steps() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return steps_;
-  }
-
- private:
-  HoverTestController controller_;
-  std::unique_ptr<bridge::LcmVehicleLink> link_;
-  std::atomic<bool> running_{true};
-  std::thread thread_;
-  std::mutex mutex_;
-  std::vector<int64_t> steps_;
-};
-
 class TruthLog : public bridge::LockstepListener {
  public:
   void onStepped(const sim::MujocoWorld& world) override {
-    const auto& x = world.groundTruth().vehicles[0].state;
-    log.insert(log.end(), x.position.data(), x.position.data() + 3);
-    log.insert(log.end(), x.velocity.data(), x.velocity.data() + 3);
-    log.insert(log.end(), x.orientation.coeffs().data(), x.orientation.coeffs().data() + 4);
+    bridge::test::appendVehicleTruth(world, &log);
     modes.push_back(world.autopilotMode(0));
   }
   std::vector<double> log;  // 10 numbers per step
@@ -112,7 +57,7 @@ Flight fly(std::uint64_t seed, const std::vector<sim::FaultConfig>& faults) {
   const std::string url = bridge::test::privateLcmUrl();
   const bridge::WorldServerConfig wc = bridge::test::worldServerConfig(url, world);
   bridge::LcmWorldServer server(wc);
-  RecordingVehicle vehicle(url, world.vehicleNames()[0]);
+  HoverLinkVehicle vehicle(url, world.vehicleNames()[0]);
   bridge::LockstepConfig run;
   run.lockstep_timeout = 5.0;
   run.end_time = kSteps * world.controlPeriod();
@@ -123,7 +68,7 @@ Flight fly(std::uint64_t seed, const std::vector<sim::FaultConfig>& faults) {
   EXPECT_EQ(world.step(), static_cast<uint64_t>(kSteps));
   // The state of the end step is sent but not awaited: only the steps the world waited for.
   Flight f{truth.log, truth.modes, {}, runner.status()};
-  for (const int64_t k : vehicle.steps()) {
+  for (const int64_t k : vehicle.distinctSteps()) {
     if (k < kSteps) f.received.push_back(k);
   }
   return f;
@@ -252,11 +197,11 @@ class RestartingFleet : public TruthLog {
         name_(std::move(name)),
         kill_time_(kill_time),
         resends_before_restart_(resends_before_restart) {
-    first_ = std::make_unique<RecordingVehicle>(url_, name_);
+    first_ = std::make_unique<HoverLinkVehicle>(url_, name_);
   }
   void onTime(const sim::MujocoWorld& world) override {
     if (!killed_ && world.time() >= kill_time_ - 1e-9) {
-      first_steps_ = first_->steps();
+      first_steps_ = first_->distinctSteps();
       first_.reset();  // the process is gone: its link closes, nothing answers
       killed_ = true;
     }
@@ -265,7 +210,7 @@ class RestartingFleet : public TruthLog {
     waited_steps.push_back(step);
     missing_names = missing;
     if (static_cast<int>(waited_steps.size()) == resends_before_restart_) {
-      second_ = std::make_unique<RecordingVehicle>(url_, name_);
+      second_ = std::make_unique<HoverLinkVehicle>(url_, name_);
     }
   }
   void onRestarted(const std::vector<std::string>& vehicles, double) override {
@@ -273,7 +218,7 @@ class RestartingFleet : public TruthLog {
   }
   std::vector<int64_t> firstSteps() const { return first_steps_; }
   std::vector<int64_t> secondSteps() const {
-    return second_ ? second_->steps() : std::vector<int64_t>{};
+    return second_ ? second_->distinctSteps() : std::vector<int64_t>{};
   }
 
   std::vector<uint64_t> waited_steps;
@@ -286,8 +231,8 @@ class RestartingFleet : public TruthLog {
   double kill_time_;
   int resends_before_restart_;
   bool killed_ = false;
-  std::unique_ptr<RecordingVehicle> first_;
-  std::unique_ptr<RecordingVehicle> second_;
+  std::unique_ptr<HoverLinkVehicle> first_;
+  std::unique_ptr<HoverLinkVehicle> second_;
   std::vector<int64_t> first_steps_;
 };
 

@@ -7,25 +7,21 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
-#include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
-#include "hover_test_controller.h"
+#include "hover_link_vehicle.h"
 #include "hover_world_setup.h"
 #include "lcm_test_util.h"
-#include "passive_force_control/bridge/lcm_vehicle_link.h"
 #include "passive_force_control/bridge/lockstep_world.h"
 #include "passive_force_control/sim/mujoco_world.h"
 
 namespace bridge = passive_force_control::bridge;
 namespace sim = passive_force_control::sim;
-using passive_force_control::bridge::test::HoverTestController;
-using passive_force_control::model::FireflyParameters;
+using passive_force_control::bridge::test::HoverLinkVehicle;
 
 namespace {
 
@@ -40,51 +36,11 @@ uint64_t fnv1a(const void* data, std::size_t n, uint64_t h = kFnvOffset) {
   return h;
 }
 
-/// The vehicle: answers every state with the hover controller's command, in its own thread.
-class FlyingVehicle : public bridge::VehicleLinkListener {
- public:
-  FlyingVehicle(const std::string& url, const std::string& name)
-      : controller_(FireflyParameters().totalMass(), FireflyParameters().gravity) {
-    bridge::VehicleLinkConfig c;
-    c.url = url;
-    c.vehicle = name;
-    c.limits = bridge::CommandLimits::forVehicle(FireflyParameters(), 0.6, 3.0);
-    link_ = std::make_unique<bridge::LcmVehicleLink>(c, this);
-    controller_.setTarget(Eigen::Vector3d(0.2, -0.1, 1.8));  // a small move: the loop matters
-    thread_ = std::thread([this] {
-      while (running_) link_->handle(0.01);
-    });
-  }
-  ~FlyingVehicle() override {
-    running_ = false;
-    thread_.join();
-  }
-  void onState(const pfc_lcm::vehicle_state_t& s) override {
-    const Eigen::Quaterniond q(s.orientation[0], s.orientation[1], s.orientation[2],
-                               s.orientation[3]);
-    const auto cmd =
-        controller_.compute(Eigen::Vector3d(s.position[0], s.position[1], s.position[2]),
-                            Eigen::Vector3d(s.velocity[0], s.velocity[1], s.velocity[2]), q);
-    link_->sendCommand({cmd.roll, cmd.pitch, cmd.yaw_rate, cmd.thrust}, s.stamp);
-  }
-  void onRotorSpeeds(const pfc_lcm::rotor_speeds_t&) override {}
-  void onLinkProblem(bridge::LinkProblem, const std::string&) override {}
-
- private:
-  HoverTestController controller_;
-  std::unique_ptr<bridge::LcmVehicleLink> link_;
-  std::atomic<bool> running_{true};
-  std::thread thread_;
-};
-
 /// Logs every step's true vehicle state and hashes the LCM ground truth packed from it.
 class TruthLog : public bridge::LockstepListener {
  public:
   void onStepped(const sim::MujocoWorld& world) override {
-    const auto& x = world.groundTruth().vehicles[0].state;
-    log.insert(log.end(), x.position.data(), x.position.data() + 3);
-    log.insert(log.end(), x.velocity.data(), x.velocity.data() + 3);
-    log.insert(log.end(), x.orientation.coeffs().data(), x.orientation.coeffs().data() + 4);
+    bridge::test::appendVehicleTruth(world, &log);
     bridge::fillGroundTruthMessage(world.groundTruth(), &msg_);
     msg_.vehicle_count = static_cast<int32_t>(msg_.vehicles.size());
     msg_.wire_count = static_cast<int32_t>(msg_.wire_tensions.size());
@@ -108,7 +64,7 @@ std::vector<double> fly(std::uint64_t seed, int steps, uint64_t* lcm_hash) {
   const std::string url = bridge::test::privateLcmUrl();
   const bridge::WorldServerConfig wc = bridge::test::worldServerConfig(url, world);
   bridge::LcmWorldServer server(wc);
-  FlyingVehicle vehicle(url, world.vehicleNames()[0]);
+  HoverLinkVehicle vehicle(url, world.vehicleNames()[0]);
   bridge::LockstepConfig run;
   run.lockstep_timeout = 5.0;
   run.end_time = steps * world.controlPeriod();

@@ -6,21 +6,17 @@
 // missing or corrupt checkpoint at the restore.
 #include <gtest/gtest.h>
 
-#include <atomic>
 #include <cstdio>
 #include <cstring>
 #include <memory>
-#include <mutex>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include <unistd.h>
 
-#include "hover_test_controller.h"
+#include "hover_link_vehicle.h"
 #include "hover_world_setup.h"
 #include "lcm_test_util.h"
-#include "passive_force_control/bridge/lcm_vehicle_link.h"
 #include "passive_force_control/bridge/lockstep_world.h"
 #include "passive_force_control/model/parameter_error.h"
 #include "passive_force_control/sim/mujoco_world.h"
@@ -29,69 +25,18 @@
 namespace bridge = passive_force_control::bridge;
 namespace sim = passive_force_control::sim;
 using passive_force_control::ParameterError;
-using passive_force_control::bridge::test::HoverTestController;
-using passive_force_control::model::FireflyParameters;
+using passive_force_control::bridge::test::HoverLinkVehicle;
 
 namespace {
 
 constexpr int kRestartStep = 100;  // k: 1 s
 
-/// Answers every state with the hover controller's command; records the steps it got.
-class Vehicle : public bridge::VehicleLinkListener {
- public:
-  Vehicle(const std::string& url, const std::string& name)
-      : controller_(FireflyParameters().totalMass(), FireflyParameters().gravity) {
-    bridge::VehicleLinkConfig c;
-    c.url = url;
-    c.vehicle = name;
-    c.limits = bridge::CommandLimits::forVehicle(FireflyParameters(), 0.6, 3.0);
-    link_ = std::make_unique<bridge::LcmVehicleLink>(c, this);
-    controller_.setTarget(Eigen::Vector3d(0.2, -0.1, 1.8));
-    thread_ = std::thread([this] {
-      while (running_) link_->handle(0.01);
-    });
-  }
-  ~Vehicle() override {
-    running_ = false;
-    thread_.join();
-  }
-  void onState(const pfc_lcm::vehicle_state_t& s) override {
-    {
-      std::lock_guard<std::mutex> lock(mutex_);
-      steps_.push_back(s.step);
-    }
-    const Eigen::Quaterniond q(s.orientation[0], s.orientation[1], s.orientation[2],
-                               s.orientation[3]);
-    const auto cmd =
-        controller_.compute(Eigen::Vector3d(s.position[0], s.position[1], s.position[2]),
-                            Eigen::Vector3d(s.velocity[0], s.velocity[1], s.velocity[2]), q);
-    link_->sendCommand({cmd.roll, cmd.pitch, cmd.yaw_rate, cmd.thrust}, s.stamp);
-  }
-  void onRotorSpeeds(const pfc_lcm::rotor_speeds_t&) override {}
-  void onLinkProblem(bridge::LinkProblem, const std::string&) override {}
-  std::vector<int64_t> steps() {
-    std::lock_guard<std::mutex> lock(mutex_);
-    return steps_;
-  }
-  bridge::VehicleLinkCounters counters() const { return link_->counters(); }
-
- private:
-  HoverTestController controller_;
-  std::unique_ptr<bridge::LcmVehicleLink> link_;
-  std::atomic<bool> running_{true};
-  std::thread thread_;
-  std::mutex mutex_;
-  std::vector<int64_t> steps_;
-};
-
 class TruthLog : public bridge::LockstepListener {
  public:
   void onStepped(const sim::MujocoWorld& world) override {
-    const auto& x = world.groundTruth().vehicles[0].state;
-    log.insert(log.end(), x.position.data(), x.position.data() + 3);
-    log.insert(log.end(), x.velocity.data(), x.velocity.data() + 3);
-    log.insert(log.end(), x.orientation.coeffs().data(), x.orientation.coeffs().data() + 4);
-    log.insert(log.end(), x.angular_velocity.data(), x.angular_velocity.data() + 3);
+    bridge::test::appendVehicleTruth(world, &log);
+    const auto& w = world.groundTruth().vehicles[0].state.angular_velocity;
+    log.insert(log.end(), w.data(), w.data() + 3);
   }
   std::vector<double> log;  // 13 numbers per step
 };
@@ -132,7 +77,7 @@ TEST(WorldRestart, RestoredWorldContinuesTheLinkBitForBitWithoutTheVehicleNotici
     sim::MujocoWorld world(config({}));
     const std::string url = bridge::test::privateLcmUrl();
     bridge::LcmWorldServer server(bridge::test::worldServerConfig(url, world));
-    Vehicle vehicle(url, world.vehicleNames()[0]);
+    HoverLinkVehicle vehicle(url, world.vehicleNames()[0]);
     bridge::LockstepWorld runner(&world, &server, runConfig(""), &truth_a);
     const bridge::LockstepOutcome outcome = runner.run([] { return true; });
     ASSERT_FALSE(outcome.failed()) << outcome.reason;
@@ -143,11 +88,11 @@ TEST(WorldRestart, RestoredWorldContinuesTheLinkBitForBitWithoutTheVehicleNotici
   const std::vector<sim::FaultConfig> faults = {worldRestart(kRestartStep * 0.01, 2.0)};
   const std::string url = bridge::test::privateLcmUrl();
   TruthLog truth_bc;
-  std::unique_ptr<Vehicle> vehicle;
+  std::unique_ptr<HoverLinkVehicle> vehicle;
   {
     sim::MujocoWorld world(config(faults));
     bridge::LcmWorldServer server(bridge::test::worldServerConfig(url, world));
-    vehicle = std::make_unique<Vehicle>(url, world.vehicleNames()[0]);
+    vehicle = std::make_unique<HoverLinkVehicle>(url, world.vehicleNames()[0]);
     bridge::LockstepWorld runner(&world, &server, runConfig(file), &truth_bc);
     const bridge::LockstepOutcome outcome = runner.run([] { return true; });
     EXPECT_TRUE(outcome.stoppedForRestart()) << outcome.reason;
@@ -257,7 +202,7 @@ TEST(WorldRestart, MissingOrCorruptCheckpointIsRefusedAndTheWorldIsUnchanged) {
   {
     sim::MujocoWorld world(config(faults));
     bridge::LcmWorldServer server(bridge::test::worldServerConfig(url, world));
-    Vehicle vehicle(url, world.vehicleNames()[0]);
+    HoverLinkVehicle vehicle(url, world.vehicleNames()[0]);
     bridge::LockstepWorld runner(&world, &server, runConfig(file));
     ASSERT_TRUE(runner.run([] { return true; }).stoppedForRestart());
     good = sim::readCheckpointFile(file);
