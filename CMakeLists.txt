@@ -145,6 +145,14 @@ if(TARGET pfc_vehicle_markers_nodelet)
   if(TARGET test_loader_restart)
     add_dependencies(test_loader_restart pfc_nodelet_loader pfc_vehicle_markers_nodelet)
   endif()
+  # Its ~watch_period refusals: the test node runs the loader binary itself.
+  pfc_add_rostest_gtest(test_loader_bad_params test/nodelet_loader/nodelet_loader_bad_params.test
+    SOURCES test/nodelet_loader/test_loader_bad_params_node.cpp)
+  if(TARGET test_loader_bad_params)
+    add_dependencies(test_loader_bad_params pfc_nodelet_loader pfc_vehicle_markers_nodelet)
+    target_compile_definitions(test_loader_bad_params PRIVATE
+      PFC_NODELET_LOADER="$<TARGET_FILE:pfc_nodelet_loader>")
+  endif()
 endif()
 
 # --- install ----------------------------------------------------------------------------------

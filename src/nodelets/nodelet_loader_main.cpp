@@ -133,7 +133,14 @@ int main(int argc, char** argv) {
   ros::NodeHandle nh;
   ros::NodeHandle pnh("~");
   double watch_period = 0.5;
-  pnh.param("watch_period", watch_period, watch_period);
+  // A value of another type (a string, a bool) is refused, not replaced by the default.
+  if (pnh.hasParam("watch_period") && !pnh.getParam("watch_period", watch_period)) {
+    ROS_FATAL(
+        "%s: ~watch_period must be a number of seconds in (0, 5], got a value of another "
+        "type",
+        ros::this_node::getName().c_str());
+    return 2;
+  }
   if (!(watch_period > 0.0 && watch_period <= 5.0)) {
     ROS_FATAL("%s: ~watch_period must be in (0, 5] s, got %g", ros::this_node::getName().c_str(),
               watch_period);
