@@ -20,6 +20,7 @@
 #include "passive_force_control/AttitudeThrust.h"
 #include "passive_force_control/RotorSpeeds.h"
 #include "passive_force_control/bridge/lcm_vehicle_link.h"
+#include "passive_force_control/bridge/world_condition.h"
 #include "passive_force_control/model/firefly_parameters.h"
 #include "passive_force_control/model/parameter_error.h"
 #include "passive_force_control/nodelet_support/nodelet_support.h"
@@ -178,9 +179,20 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
 
   void onWorldStatus(const pfc_lcm::world_status_t& status) override {
     world_state_ = status.state;
-    if (status.state != pfc_lcm::world_status_t::RUNNING) {
-      NODELET_ERROR_THROTTLE(kThrottle, "HardwareBridge %s: the world stopped at step %ld: %s",
-                             mav_.c_str(), static_cast<long>(status.step), status.detail.c_str());
+    switch (bridge::worldCondition(status.state)) {
+      case bridge::WorldCondition::kRunning:
+        break;
+      case bridge::WorldCondition::kPlannedRestart:
+        // world_restart: planned, a restored world continues from this step (docs/faults.md).
+        NODELET_WARN_THROTTLE(kThrottle,
+                              "HardwareBridge %s: the world stopped at step %ld for a planned "
+                              "restart: %s",
+                              mav_.c_str(), static_cast<long>(status.step), status.detail.c_str());
+        break;
+      case bridge::WorldCondition::kStopped:
+        NODELET_ERROR_THROTTLE(kThrottle, "HardwareBridge %s: the world stopped at step %ld: %s",
+                               mav_.c_str(), static_cast<long>(status.step), status.detail.c_str());
+        break;
     }
   }
 
@@ -219,11 +231,21 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
     if (stale_ros || stale_wall) {
       stale_ = true;
       ++stale_events_;
-      NODELET_ERROR_THROTTLE(kThrottle,
-                             "HardwareBridge %s: state stream stale: no state for %.3f s (ROS "
-                             "time), %.3f s (wall) after step %ld",
-                             mav_.c_str(), ros_age, wall_age,
-                             static_cast<long>(link_->latestStep()));
+      if (bridge::worldCondition(world_state_) == bridge::WorldCondition::kPlannedRestart) {
+        // No state is expected until the restored world runs.
+        NODELET_WARN_THROTTLE(kThrottle,
+                              "HardwareBridge %s: state stream paused for the world's planned "
+                              "restart: no state for %.3f s (ROS time), %.3f s (wall) after "
+                              "step %ld",
+                              mav_.c_str(), ros_age, wall_age,
+                              static_cast<long>(link_->latestStep()));
+      } else {
+        NODELET_ERROR_THROTTLE(kThrottle,
+                               "HardwareBridge %s: state stream stale: no state for %.3f s (ROS "
+                               "time), %.3f s (wall) after step %ld",
+                               mav_.c_str(), ros_age, wall_age,
+                               static_cast<long>(link_->latestStep()));
+      }
     }
   }
 
@@ -248,11 +270,16 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
     const uint64_t faults = c.faults();
     const bool new_faults = faults != faults_at_last_diag_;
     faults_at_last_diag_ = faults;
+    const bridge::WorldCondition world = bridge::worldCondition(world_state_);
     if (!link_->hasState()) {
       stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "no state received yet");
+    } else if (world == bridge::WorldCondition::kPlannedRestart) {
+      // Before the stale check: a planned restart pauses the state stream.
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN,
+                   "the world stopped for a planned restart");
     } else if (stale_) {
       stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "state stream stale");
-    } else if (world_state_ != pfc_lcm::world_status_t::RUNNING) {
+    } else if (world == bridge::WorldCondition::kStopped) {
       stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "the world stopped");
     } else if (new_faults) {
       stat.summary(diagnostic_msgs::DiagnosticStatus::WARN,
@@ -262,6 +289,7 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
     }
     stat.add("lcm_url", link_config_.url);
     stat.add("latest_step", link_->latestStep());
+    stat.add("world_state", world_state_.load());
     for (const auto& counter : bridge::namedCounters(c)) stat.add(counter.name, counter.value);
     stat.add("command_stamp_mismatch", command_stamp_mismatch_.load());
     stat.add("stale_events", stale_events_.load());

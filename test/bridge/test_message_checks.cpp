@@ -8,6 +8,7 @@
 #include "passive_force_control/bridge/lcm_channels.h"
 #include "passive_force_control/bridge/lcm_vehicle_link.h"
 #include "passive_force_control/bridge/message_checks.h"
+#include "passive_force_control/bridge/world_condition.h"
 #include "passive_force_control/model/parameter_error.h"
 
 namespace pfc = passive_force_control::bridge;
@@ -242,4 +243,20 @@ TEST(VehicleLinkCounters, EveryCounterIsNamedOnceAndFaultsSumTheFaults) {
   EXPECT_EQ(c.faults(), c.state_malformed + c.state_invalid + c.rotor_speeds_malformed +
                             c.rotor_speeds_invalid + c.state_gaps + c.rotor_speeds_gaps +
                             c.commands_rejected + c.commands_clamped);
+}
+
+// The bridge's log and diagnostic severity follow this: a planned restart is a WARN, every other
+// stop (and any state value this build does not define: the packet is untrusted) an ERROR.
+TEST(WorldCondition, OnlyTheRestartIsPlannedEveryOtherStopIsALoss) {
+  using pfc::WorldCondition;
+  using Status = pfc_lcm::world_status_t;
+  EXPECT_EQ(pfc::worldCondition(Status::RUNNING), WorldCondition::kRunning);
+  EXPECT_EQ(pfc::worldCondition(Status::STOPPED_FOR_RESTART), WorldCondition::kPlannedRestart);
+  for (const int stopped : {int{Status::STOPPED_LOCKSTEP_TIMEOUT}, int{Status::STOPPED_ERROR},
+                            int{Status::STOPPED_SHUTDOWN}}) {
+    EXPECT_EQ(pfc::worldCondition(stopped), WorldCondition::kStopped) << stopped;
+  }
+  for (const int unknown : {-1, 5, 127, -128}) {
+    EXPECT_EQ(pfc::worldCondition(unknown), WorldCondition::kStopped) << unknown;
+  }
 }

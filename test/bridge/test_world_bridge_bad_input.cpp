@@ -67,6 +67,7 @@ class RosSide {
   void onLog(const rosgraph_msgs::Log::ConstPtr& m) {
     std::lock_guard<std::mutex> lock(mutex);
     logs.push_back(m->msg);  // every level: the world reports its settings at INFO
+    log_levels.push_back(m->level);
   }
   std::size_t odometryCount() {
     std::lock_guard<std::mutex> lock(mutex);
@@ -76,6 +77,15 @@ class RosSide {
     std::lock_guard<std::mutex> lock(mutex);
     auto it = bridge_values.find(key);
     return it == bridge_values.end() ? -1 : std::stol(it->second);
+  }
+  /// The level (rosgraph_msgs::Log) of every logged line that contains `needle`.
+  std::vector<int> levelsOf(const std::string& needle) {
+    std::lock_guard<std::mutex> lock(mutex);
+    std::vector<int> levels;
+    for (std::size_t i = 0; i < logs.size(); ++i) {
+      if (logs[i].find(needle) != std::string::npos) levels.push_back(log_levels[i]);
+    }
+    return levels;
   }
   bool logged(const std::string& needle) {
     std::lock_guard<std::mutex> lock(mutex);
@@ -99,6 +109,7 @@ class RosSide {
   std::map<std::string, std::string> bridge_values;
   int bridge_reports = 0;
   std::vector<std::string> logs;
+  std::vector<int> log_levels;  // of each line in logs
   ros::Subscriber odom_sub_, diag_sub_, log_sub_;
   ros::Publisher command_pub_;
 };
@@ -230,6 +241,81 @@ TEST_F(BridgeBadInput, BodyTwistBadPacketsCommandsAndStaleStream) {
   })) << "last diagnostics: "
       << ros_side.bridge_message;
   EXPECT_GT(ros_side.odometryCount(), 3u);
+}
+
+// world_restart's planned stop (STOPPED_FOR_RESTART) and the paused stream after it are WARNs
+// (log and diagnostics); any other stop of the world stays an ERROR.
+TEST_F(BridgeBadInput, PlannedRestartIsAWarningAnUnplannedStopAnError) {
+  RosSide& ros_side = *g_ros;
+  ASSERT_TRUE(waitFor([&] { return ros_side.odom_sub_.getNumPublishers() > 0; }));
+  int64_t step = 1000;  // this server's stream is new to the bridge: it resyncs to it
+  const auto stream_until = [&](const std::string& message) {
+    return waitFor([&] {
+      world_->openStep(step);
+      world_->publishState(0, state(step));
+      ++step;
+      std::lock_guard<std::mutex> lock(ros_side.mutex);
+      return ros_side.bridge_message == message;
+    });
+  };
+  const auto status = [&](int8_t state, const std::string& detail) {
+    pfc_lcm::world_status_t w{};
+    w.step = step - 1;
+    w.lockstep = true;
+    w.state = state;
+    w.detail = detail;
+    world_->publishWorldStatus(w);
+  };
+  const auto diagnosed = [&](int level, const std::string& message) {
+    return waitFor([&] {
+      std::lock_guard<std::mutex> lock(ros_side.mutex);
+      return ros_side.bridge_level == level && ros_side.bridge_message == message;
+    });
+  };
+  using Diag = diagnostic_msgs::DiagnosticStatus;
+  using Log = rosgraph_msgs::Log;
+  status(pfc_lcm::world_status_t::RUNNING, "");
+  ASSERT_TRUE(stream_until("streaming")) << ros_side.bridge_message;
+
+  // The planned stop: no more states (the world is down for the restart).
+  const long stale_before = ros_side.value("stale_events");
+  status(pfc_lcm::world_status_t::STOPPED_FOR_RESTART,
+         "world_restart at step 1234: checkpoint written to planned.checkpoint");
+  EXPECT_TRUE(diagnosed(Diag::WARN, "the world stopped for a planned restart"))
+      << ros_side.bridge_level << " " << ros_side.bridge_message;
+  EXPECT_EQ(ros_side.value("world_state"), 4);
+  // The stream goes stale (50 ms) while the world is down: still a WARN.
+  ASSERT_TRUE(waitFor([&] { return ros_side.value("stale_events") > stale_before; }));
+  ros::WallDuration(1.2).sleep();  // past stale_wall_timeout and the next 1 Hz report
+  EXPECT_TRUE(diagnosed(Diag::WARN, "the world stopped for a planned restart"))
+      << ros_side.bridge_level << " " << ros_side.bridge_message;
+  EXPECT_TRUE(waitFor([&] { return !ros_side.levelsOf("planned.checkpoint").empty(); }));
+  EXPECT_EQ(ros_side.levelsOf("planned.checkpoint"), std::vector<int>{Log::WARN});
+  EXPECT_TRUE(waitFor([&] {
+    return !ros_side.levelsOf("state stream paused for the world's planned restart").empty();
+  }));
+  for (const int level : ros_side.levelsOf("state stream paused")) EXPECT_EQ(level, Log::WARN);
+
+  // The restored world runs again.
+  status(pfc_lcm::world_status_t::RUNNING, "");
+  ASSERT_TRUE(stream_until("streaming")) << ros_side.bridge_message;
+
+  // An unplanned stop: the world is lost, an ERROR (summary, value and log line).
+  status(pfc_lcm::world_status_t::STOPPED_ERROR, "world error: unplanned in the test");
+  EXPECT_TRUE(waitFor([&] {
+    std::lock_guard<std::mutex> lock(ros_side.mutex);
+    return ros_side.bridge_level == Diag::ERROR;
+  })) << ros_side.bridge_level
+      << " " << ros_side.bridge_message;
+  EXPECT_EQ(ros_side.value("world_state"), 2);
+  EXPECT_TRUE(waitFor([&] { return !ros_side.levelsOf("unplanned in the test").empty(); }));
+  EXPECT_EQ(ros_side.levelsOf("unplanned in the test"), std::vector<int>{Log::ERROR});
+  // An unknown state (untrusted packet) is a loss too.
+  status(pfc_lcm::world_status_t::RUNNING, "");
+  ASSERT_TRUE(stream_until("streaming")) << ros_side.bridge_message;
+  status(42, "a state this build does not know");
+  EXPECT_TRUE(stream_until("the world stopped")) << ros_side.bridge_message;  // not stale
+  EXPECT_EQ(ros_side.bridge_level, Diag::ERROR);
 }
 
 /// The test is firefly1 of the MujocoWorld "silent_world": it answers steps 0-9 with hover,
