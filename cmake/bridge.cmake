@@ -91,6 +91,9 @@ if(TARGET pfc_sim)
     pfc_add_rostest_gtest(test_world_bridge_bad_input test/world_bridge_bad_input.test
       SOURCES test/bridge/test_world_bridge_bad_input.cpp LIBRARIES pfc_bridge pfc_model)
     add_dependencies(test_world_bridge_bad_input pfc_world_nodelet pfc_hardware_bridge_nodelet)
+    pfc_add_rostest_gtest(test_world_restore_refusal test/world_restore_refusal.test
+      SOURCES test/bridge/test_world_restore_refusal.cpp LIBRARIES pfc_lockstep_world)
+    add_dependencies(test_world_restore_refusal pfc_world_nodelet)
   endif()
 else()
   message(STATUS "bridge: target pfc_sim not defined (sim component absent): pfc_world_nodelet skipped")

@@ -15,6 +15,7 @@
 #include "passive_force_control/model/parameter_error.h"
 #include "passive_force_control/nodelet_support/nodelet_support.h"
 #include "passive_force_control/nodelet_support/worker_thread.h"
+#include "passive_force_control/sim/world_checkpoint.h"
 #include "world_launch_overrides.h"
 #include "world_truth_publisher.h"
 
@@ -63,6 +64,10 @@ class MujocoWorldNodelet : public nodelet::Nodelet, public bridge::LockstepListe
     } catch (const std::exception& e) {
       NODELET_FATAL("MujocoWorld: %s; the world does not start", e.what());
       diagnostics_->refuse(e.what());
+      // Nothing of a refused world stays: no LCM sockets, no scene (core_ points into both).
+      core_.reset();
+      server_.reset();
+      world_.reset();
       fail();
       return;
     }
@@ -130,8 +135,17 @@ class MujocoWorldNodelet : public nodelet::Nodelet, public bridge::LockstepListe
     server_ = std::make_unique<bridge::LcmWorldServer>(server_config);
     core_ = std::make_unique<bridge::LockstepWorld>(world_.get(), server_.get(), run, this);
     std::string restore;
-    if (pnh.getParam("restore_checkpoint", restore) && !restore.empty()) {
-      core_->restoreFrom(restore);  // CheckpointError: refused, the world does not start
+    if (pnh.hasParam("restore_checkpoint") && !pnh.getParam("restore_checkpoint", restore)) {
+      // Not a path: starting a fresh world instead would hide the failed restart.
+      throw ParameterError(pnh.resolveName("restore_checkpoint"), "must be a file path");
+    }
+    if (!restore.empty()) {
+      try {
+        core_->restoreFrom(restore);
+      } catch (const sim::CheckpointError& e) {
+        // Refused, the world does not start; the reason names the key, the path, the problem.
+        throw ParameterError(pnh.resolveName("restore_checkpoint"), e.what());
+      }
       restored_ = true;
       NODELET_INFO("MujocoWorld: world_restart: restored %s at t = %.3f s (step %lu)",
                    restore.c_str(), world_->time(), static_cast<unsigned long>(world_->step()));
