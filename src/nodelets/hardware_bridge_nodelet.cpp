@@ -189,6 +189,10 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
                               "restart: %s",
                               mav_.c_str(), static_cast<long>(status.step), status.detail.c_str());
         break;
+      case bridge::WorldCondition::kShutDown:
+        NODELET_WARN_THROTTLE(kThrottle, "HardwareBridge %s: the world shut down at step %ld: %s",
+                              mav_.c_str(), static_cast<long>(status.step), status.detail.c_str());
+        break;
       case bridge::WorldCondition::kStopped:
         NODELET_ERROR_THROTTLE(kThrottle, "HardwareBridge %s: the world stopped at step %ld: %s",
                                mav_.c_str(), static_cast<long>(status.step), status.detail.c_str());
@@ -231,7 +235,14 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
     if (stale_ros || stale_wall) {
       stale_ = true;
       ++stale_events_;
-      if (bridge::worldCondition(world_state_) == bridge::WorldCondition::kPlannedRestart) {
+      const bridge::WorldCondition world = bridge::worldCondition(world_state_);
+      if (world == bridge::WorldCondition::kShutDown) {
+        // The world said it ended: no state is expected any more.
+        NODELET_WARN_THROTTLE(kThrottle,
+                              "HardwareBridge %s: state stream ended: the world shut down "
+                              "after step %ld",
+                              mav_.c_str(), static_cast<long>(link_->latestStep()));
+      } else if (world == bridge::WorldCondition::kPlannedRestart) {
         // No state is expected until the restored world runs.
         NODELET_WARN_THROTTLE(kThrottle,
                               "HardwareBridge %s: state stream paused for the world's planned "
@@ -277,6 +288,8 @@ class HardwareBridgeNodelet : public nodelet::Nodelet, public bridge::VehicleLin
       // Before the stale check: a planned restart pauses the state stream.
       stat.summary(diagnostic_msgs::DiagnosticStatus::WARN,
                    "the world stopped for a planned restart");
+    } else if (world == bridge::WorldCondition::kShutDown) {
+      stat.summary(diagnostic_msgs::DiagnosticStatus::WARN, "the world shut down");
     } else if (stale_) {
       stat.summary(diagnostic_msgs::DiagnosticStatus::ERROR, "state stream stale");
     } else if (world == bridge::WorldCondition::kStopped) {

@@ -245,15 +245,16 @@ TEST(VehicleLinkCounters, EveryCounterIsNamedOnceAndFaultsSumTheFaults) {
                             c.commands_rejected + c.commands_clamped);
 }
 
-// The bridge's log and diagnostic severity follow this: a planned restart is a WARN, every other
-// stop (and any state value this build does not define: the packet is untrusted) an ERROR.
-TEST(WorldCondition, OnlyTheRestartIsPlannedEveryOtherStopIsALoss) {
+// The bridge's log and diagnostic severity follow this: a planned restart and an announced
+// shutdown are a WARN, every other stop (and any state value this build does not define: the
+// packet is untrusted) an ERROR.
+TEST(WorldCondition, OnlyTheRestartAndTheShutdownAreAnnouncedEveryOtherStopIsALoss) {
   using pfc::WorldCondition;
   using Status = pfc_lcm::world_status_t;
   EXPECT_EQ(pfc::worldCondition(Status::RUNNING), WorldCondition::kRunning);
   EXPECT_EQ(pfc::worldCondition(Status::STOPPED_FOR_RESTART), WorldCondition::kPlannedRestart);
-  for (const int stopped : {int{Status::STOPPED_LOCKSTEP_TIMEOUT}, int{Status::STOPPED_ERROR},
-                            int{Status::STOPPED_SHUTDOWN}}) {
+  EXPECT_EQ(pfc::worldCondition(Status::STOPPED_SHUTDOWN), WorldCondition::kShutDown);
+  for (const int stopped : {int{Status::STOPPED_LOCKSTEP_TIMEOUT}, int{Status::STOPPED_ERROR}}) {
     EXPECT_EQ(pfc::worldCondition(stopped), WorldCondition::kStopped) << stopped;
   }
   for (const int unknown : {-1, 5, 127, -128}) {

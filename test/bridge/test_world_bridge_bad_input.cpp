@@ -245,7 +245,7 @@ TEST_F(BridgeBadInput, BodyTwistBadPacketsCommandsAndStaleStream) {
 
 // world_restart's planned stop (STOPPED_FOR_RESTART) and the paused stream after it are WARNs
 // (log and diagnostics); any other stop of the world stays an ERROR.
-TEST_F(BridgeBadInput, PlannedRestartIsAWarningAnUnplannedStopAnError) {
+TEST_F(BridgeBadInput, PlannedRestartAndShutdownAreWarningsAnUnplannedStopAnError) {
   RosSide& ros_side = *g_ros;
   ASSERT_TRUE(waitFor([&] { return ros_side.odom_sub_.getNumPublishers() > 0; }));
   int64_t step = 1000;  // this server's stream is new to the bridge: it resyncs to it
@@ -316,6 +316,24 @@ TEST_F(BridgeBadInput, PlannedRestartIsAWarningAnUnplannedStopAnError) {
   status(42, "a state this build does not know");
   EXPECT_TRUE(stream_until("the world stopped")) << ros_side.bridge_message;  // not stale
   EXPECT_EQ(ros_side.bridge_level, Diag::ERROR);
+
+  // An announced shutdown (a scenario's end): no more states, a WARN, also once stale.
+  status(pfc_lcm::world_status_t::RUNNING, "");
+  ASSERT_TRUE(stream_until("streaming")) << ros_side.bridge_message;
+  const long stale_at_shutdown = ros_side.value("stale_events");
+  status(pfc_lcm::world_status_t::STOPPED_SHUTDOWN, "shut down in the test");
+  EXPECT_TRUE(diagnosed(Diag::WARN, "the world shut down"))
+      << ros_side.bridge_level << " " << ros_side.bridge_message;
+  EXPECT_EQ(ros_side.value("world_state"), 3);
+  ASSERT_TRUE(waitFor([&] { return ros_side.value("stale_events") > stale_at_shutdown; }));
+  ros::WallDuration(1.2).sleep();  // past stale_wall_timeout and the next 1 Hz report
+  EXPECT_TRUE(diagnosed(Diag::WARN, "the world shut down"))
+      << ros_side.bridge_level << " " << ros_side.bridge_message;
+  EXPECT_TRUE(waitFor([&] { return !ros_side.levelsOf("shut down in the test").empty(); }));
+  EXPECT_EQ(ros_side.levelsOf("shut down in the test"), std::vector<int>{Log::WARN});
+  EXPECT_TRUE(waitFor(
+      [&] { return !ros_side.levelsOf("state stream ended: the world shut down").empty(); }));
+  for (const int level : ros_side.levelsOf("state stream ended")) EXPECT_EQ(level, Log::WARN);
 }
 
 /// The test is firefly1 of the MujocoWorld "silent_world": it answers steps 0-9 with hover,
