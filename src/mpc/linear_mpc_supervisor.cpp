@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <limits>
 #include <utility>
 
 #include "passive_force_control/model/quaternion_utils.h"
@@ -159,6 +160,13 @@ std::optional<AttitudeThrustCommand> LinearMpcSupervisor::onWatchdog(double now,
     return std::nullopt;
   }
   return failsafe(OdometryUse::kUnusable, "", now).command;
+}
+
+double LinearMpcSupervisor::watchdogDelay(double now, double wall_now) const {
+  if (!has_odometry_) return std::numeric_limits<double>::infinity();
+  // onWatchdog needs both silences beyond the timeout: the later of the two deadlines.
+  return std::max(last_used_time_ + safety_.odometry_timeout - now,
+                  last_used_wall_ + safety_.odometry_timeout - wall_now);
 }
 
 SupervisorStep LinearMpcSupervisor::failsafe(OdometryUse use, const std::string& why, double now) {

@@ -15,6 +15,7 @@
 #include <std_srvs/Trigger.h>
 #include <trajectory_msgs/MultiDOFJointTrajectory.h>
 
+#include <algorithm>
 #include <array>
 #include <boost/make_shared.hpp>
 #include <cmath>
@@ -41,6 +42,8 @@ namespace passive_force_control {
 
 namespace {
 constexpr double kThrottle = 2.0;  // s between repeats of one kind of log line
+// The watchdog wakes this long after the stale deadline: tick() needs an age beyond the timeout.
+constexpr double kDeadlineMargin = 1e-3;  // s
 static_assert(static_cast<int>(admittance::AdmittanceLogSeverity::kWarning) ==
                   diagnostic_msgs::DiagnosticStatus::WARN,
               "the core's severities are the diagnostics levels");
@@ -107,8 +110,12 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
           admittance::toString(c),
           [this, c](Trigger::Request&, Trigger::Response& res) { return onCommand(c, res); }));
     }
-    watchdog_ =
-        chain.createTimer(ros::Duration(parameters.controlPeriod()), &Self::onWatchdog, this);
+    // In lockstep the estimator's steps drive the hold (onEstimatorStep): no watchdog.
+    if (!chain_lockstep_) {
+      control_period_ = parameters.controlPeriod();
+      watchdog_delay_ = control_period_;
+      watchdog_ = chain.createTimer(ros::Duration(control_period_), &Self::onWatchdog, this);
+    }
     NODELET_DEBUG("AdmittanceController %s: %s, %s%s%s", mav_.c_str(), source.c_str(),
                   parameters.summary().c_str(),
                   chain_lockstep_ ? "; chain lockstep: one reference per estimator step" : "",
@@ -264,13 +271,21 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
     }
   }
 
+  // A deadline, not a poll: while the wrench stream is live the watchdog sleeps until the stream
+  // would turn stale (re-armed here, never per wrench), so it wakes about once per stale_timeout
+  // instead of every control period; waiting for the first wrench or stale, it ticks every
+  // control period (the held reference at the control rate), keeping its phase.
   void onWatchdog(const ros::TimerEvent&) {
     std::lock_guard<std::mutex> lock(mutex_);
-    if (chain_lockstep_) return;  // the estimator's steps drive the hold (onEstimatorStep)
     const ros::Time now = ros::Time::now();
     const admittance::AdmittanceTickOutcome out = runner_->tick(now.toSec());
     log(out.log);
     if (out.publish) publish(now, out.reference);
+    const std::optional<double> deadline = runner_->staleDeadline();
+    if (!deadline && watchdog_delay_ == control_period_) return;  // periodic already
+    watchdog_delay_ =
+        deadline ? std::max(*deadline - now.toSec(), 0.0) + kDeadlineMargin : control_period_;
+    watchdog_.setPeriod(ros::Duration(watchdog_delay_));  // reset: next expiry now + delay
   }
 
   void publish(const ros::Time& stamp, const admittance::AdmittancePose& reference) {
@@ -376,7 +391,9 @@ class AdmittanceControllerNodelet : public nodelet::Nodelet {
   ros::Publisher reference_pub_, status_pub_, coupling_pub_;
   std::vector<ros::Subscriber> subs_;
   std::vector<ros::ServiceServer> services_;
-  ros::Timer watchdog_;
+  ros::Timer watchdog_;          // stale-wrench deadline / control-period tick (onWatchdog)
+  double control_period_ = 0.0;  // s
+  double watchdog_delay_ = 0.0;  // s, the watchdog's current period
   std::unique_ptr<support::ComponentDiagnostics> diagnostics_;
   support::ParameterWriter parameter_writer_;  // last: destroyed first, its queue drained
 };

@@ -38,6 +38,8 @@ namespace passive_force_control {
 
 namespace {
 constexpr double kThrottle = 2.0;  // s between repeats of one kind of log line
+// The watchdog wakes this long after the odometry deadline: the silence must exceed the timeout.
+constexpr double kDeadlineMargin = 1e-3;  // s
 using nodelet_support::kOdometryQuaternionTolerance;
 }  // namespace
 
@@ -85,8 +87,11 @@ class LinearMpcNodelet : public nodelet::Nodelet {
         params.admittance_known_force) {
       admittance_sub_ = chain.subscribe("coupling", 10, &LinearMpcNodelet::onCoupling, this);
     }
-    watchdog_ = chain.createTimer(ros::Duration(1.0 / supervisor_->safety().failsafe_rate),
-                                  &LinearMpcNodelet::onWatchdog, this);
+    // Started by the first usable odometry (before it nothing is sent), see onWatchdog.
+    failsafe_period_ = 1.0 / supervisor_->safety().failsafe_rate;
+    watchdog_delay_ = failsafe_period_;
+    watchdog_ = chain.createTimer(ros::Duration(failsafe_period_), &LinearMpcNodelet::onWatchdog,
+                                  this, /*oneshot=*/false, /*autostart=*/false);
     if (pairing_->parameters().waits()) {
       // Wall clock: in lockstep the simulated clock stands still while a step waits.
       const double period = std::min(0.05, pairing_->parameters().reference_timeout / 5.0);
@@ -210,6 +215,10 @@ class LinearMpcNodelet : public nodelet::Nodelet {
                             mav_.c_str(), c.stamp, mpc::toString(c.release));
     }
     report(c.step);
+    if (!watchdog_started_ && supervisor_->hasOdometry()) {
+      watchdog_started_ = true;
+      watchdog_.start();  // the first usable odometry arms the vehicle and the watchdog
+    }
     command_pub_.publish(boost::shared_ptr<const AttitudeThrust>(std::move(next_command_)));
     next_command_.reset();
     if (!c.step.failsafe && path_pub_.getNumSubscribers() > 0) publishPath(step_->heldStamp());
@@ -243,7 +252,9 @@ class LinearMpcNodelet : public nodelet::Nodelet {
   void onWatchdog(const ros::TimerEvent&) {
     std::lock_guard<std::mutex> lock(mutex_);
     const ros::Time now = ros::Time::now();
-    const auto command = supervisor_->onWatchdog(now.toSec(), ros::WallTime::now().toSec());
+    const double wall_now = ros::WallTime::now().toSec();
+    const auto command = supervisor_->onWatchdog(now.toSec(), wall_now);
+    armWatchdog(now.toSec(), wall_now);
     if (!command) return;
     NODELET_ERROR_THROTTLE(kThrottle,
                            "%s: no usable odometry for %.2f s: level attitude, hover thrust for "
@@ -251,6 +262,17 @@ class LinearMpcNodelet : public nodelet::Nodelet {
                            mav_.c_str(), supervisor_->silence(now.toSec()),
                            supervisor_->safety().failsafe_hover_time);
     publish(*command, now);
+  }
+
+  // A deadline, not a poll: while odometry is fresh the watchdog sleeps until it would be overdue
+  // on both clocks (re-armed here, never per message), so it wakes about once per
+  // odometry_timeout instead of at failsafe_rate; in the failsafe it fires at failsafe_rate,
+  // keeping its phase.
+  void armWatchdog(double now, double wall_now) {
+    const double due = supervisor_->watchdogDelay(now, wall_now);
+    if (due < 0.0 && watchdog_delay_ == failsafe_period_) return;  // failsafe rate already
+    watchdog_delay_ = due < 0.0 ? failsafe_period_ : due + kDeadlineMargin;
+    watchdog_.setPeriod(ros::Duration(watchdog_delay_));  // reset: next expiry now + delay
   }
 
   void publish(const mpc::AttitudeThrustCommand& cmd, const ros::Time& stamp) {
@@ -283,7 +305,10 @@ class LinearMpcNodelet : public nodelet::Nodelet {
   std::vector<nodelet_support::TrajectorySample> samples_;  // conversion buffer, reused
   ros::Publisher command_pub_, path_pub_;
   ros::Subscriber odometry_sub_, reference_sub_, trajectory_sub_, wrench_sub_, admittance_sub_;
-  ros::Timer watchdog_;
+  ros::Timer watchdog_;            // odometry deadline / failsafe-rate timer (onWatchdog)
+  bool watchdog_started_ = false;  // by the first usable odometry
+  double failsafe_period_ = 0.0;   // s, 1 / failsafe_rate
+  double watchdog_delay_ = 0.0;    // s, the watchdog's current period
   ros::WallTimer pairing_timer_;
   std::unique_ptr<nodelet_support::ComponentDiagnostics> diagnostics_;
 };

@@ -245,6 +245,38 @@ TEST(AdmittanceRunner, StaleStreamHoldsTheLastReferenceAndReleasesOnTheNextSampl
   EXPECT_FALSE(tick.publish);
 }
 
+// The nodelet's watchdog sleeps until staleDeadline(): a tick just after it finds the stream
+// stale, a tick just before it does not; none while waiting or stale (every tick counts then).
+TEST(AdmittanceRunner, StaleDeadlineIsWhereTheTickFindsTheStreamStale) {
+  AdmittanceRunner waiting{parameters()};
+  EXPECT_FALSE(waiting.staleDeadline().has_value());
+  waiting.tick(kT0);
+  EXPECT_FALSE(waiting.staleDeadline().has_value()) << "waiting for the first wrench";
+
+  Pair p;
+  p.step(kPull);
+  const double arrival = p.t;
+  ASSERT_TRUE(p.runner.staleDeadline().has_value());
+  const double deadline = *p.runner.staleDeadline();
+  EXPECT_DOUBLE_EQ(deadline, arrival + p.runner.parameters().stale_timeout);
+  EXPECT_FALSE(p.runner.tick(deadline - 1e-3).stale);
+  EXPECT_EQ(*p.runner.staleDeadline(), deadline) << "a tick does not move it";
+  // A wrench arriving later (its arrival, not its stamp) moves the deadline.
+  const double second = deadline - 5e-4;
+  p.t += kDt;
+  p.runner.addWrench(p.t, kPull, second);
+  ASSERT_TRUE(p.runner.staleDeadline().has_value());
+  EXPECT_DOUBLE_EQ(*p.runner.staleDeadline(), second + p.runner.parameters().stale_timeout);
+  const double later = *p.runner.staleDeadline();
+  EXPECT_FALSE(p.runner.tick(later - 1e-3).stale);
+  EXPECT_TRUE(p.runner.tick(later + 1e-3).went_stale);
+  EXPECT_FALSE(p.runner.staleDeadline().has_value()) << "stale: the hold ticks every period";
+  p.t += kDt;
+  p.runner.addWrench(p.t, kPull, later + 0.02);
+  ASSERT_TRUE(p.runner.staleDeadline().has_value()) << "released";
+  EXPECT_DOUBLE_EQ(*p.runner.staleDeadline(), later + 0.02 + p.runner.parameters().stale_timeout);
+}
+
 TEST(AdmittanceRunner, NodeClockResetDoesNotMakeTheStreamStale) {
   Pair p;
   p.step(kPull);

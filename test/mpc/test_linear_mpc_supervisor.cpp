@@ -170,6 +170,33 @@ TEST_F(SupervisorTest, WatchdogWaitsForTheFirstOdometryAndForBothClocks) {
   EXPECT_EQ(supervisor_.counters().failsafe_commands, 0u);
 }
 
+// The nodelet's watchdog sleeps watchdogDelay(): just past it onWatchdog fails safe, just before
+// it does not, whichever clock is the later one.
+TEST_F(SupervisorTest, WatchdogDelayIsTheLaterOfTheTwoDeadlines) {
+  EXPECT_EQ(supervisor_.watchdogDelay(100.0, 100.0), std::numeric_limits<double>::infinity())
+      << "never armed";
+  fresh(1.0);
+  EXPECT_NEAR(supervisor_.watchdogDelay(1.0, 1.0), kTimeout, 1e-12);
+  EXPECT_NEAR(supervisor_.watchdogDelay(1.0 + 0.3 * kTimeout, 1.0), kTimeout, 1e-12)
+      << "the wall clock's deadline is the later one";
+  EXPECT_NEAR(supervisor_.watchdogDelay(1.0, 1.0 + 0.4 * kTimeout), kTimeout, 1e-12);
+  const double d = supervisor_.watchdogDelay(1.0 + 0.3 * kTimeout, 1.0 + 0.5 * kTimeout);
+  EXPECT_NEAR(d, 0.7 * kTimeout, 1e-12);
+  EXPECT_GT(
+      supervisor_.watchdogDelay(1.0 + 0.3 * kTimeout + d - 1e-4, 1.0 + 0.5 * kTimeout + d - 1e-4),
+      0.0);
+  EXPECT_FALSE(
+      supervisor_.onWatchdog(1.0 + 0.3 * kTimeout + d - 1e-4, 1.0 + 0.5 * kTimeout + d - 1e-4));
+  EXPECT_LT(
+      supervisor_.watchdogDelay(1.0 + 0.3 * kTimeout + d + 1e-4, 1.0 + 0.5 * kTimeout + d + 1e-4),
+      0.0);
+  EXPECT_TRUE(
+      supervisor_.onWatchdog(1.0 + 0.3 * kTimeout + d + 1e-4, 1.0 + 0.5 * kTimeout + d + 1e-4));
+  // Fresh odometry re-arms it from its stamp (ROS clock) and its handling (wall clock).
+  fresh(2.0);
+  EXPECT_NEAR(supervisor_.watchdogDelay(2.0, 2.0), kTimeout, 1e-12);
+}
+
 // The silence counts from the odometry's stamp, not from when it was handled: a clock that
 // lagged behind the chain at handling time (a loaded machine in lockstep) cannot make fresh
 // odometry look old later, and a late handling cannot hide a stream that stopped.

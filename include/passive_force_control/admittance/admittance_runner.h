@@ -176,6 +176,14 @@ class AdmittanceRunner {
   const AdmittanceCounters& counters() const { return counters_; }
   /// The stream is stale (held) or has not started.
   bool stale() const { return stale_; }
+  /// The node's-clock time after which tick() finds a live stream stale if no wrench comes
+  /// (arrival of the last accepted wrench + stale_timeout); nullopt while waiting for the first
+  /// wrench or stale, when every tick matters. A watchdog may sleep until then
+  /// (docs/performance.md).
+  std::optional<double> staleDeadline() const {
+    if (stale_ || !have_wrench_) return std::nullopt;
+    return last_wrench_arrival_ + parameters().stale_timeout;
+  }
 
  private:
   AdmittanceWrenchOutcome rejectWrench(AdmittanceWrenchResult why);

@@ -88,6 +88,10 @@ class LinearMpcSupervisor {
   /// Both must agree: in a lockstep simulation the simulated clock may run a few steps ahead of
   /// the odometry being processed, and a paused simulation stops the stream without a fault.
   std::optional<AttitudeThrustCommand> onWatchdog(double now, double wall_now);
+  /// Seconds from (now, wall_now) on either clock after which onWatchdog() returns the failsafe
+  /// command if no usable odometry comes: negative once it does, +infinity before the first
+  /// odometry (never armed). A watchdog may sleep that long (docs/performance.md).
+  double watchdogDelay(double now, double wall_now) const;
 
   /// Failsafe: ERROR; no odometry yet or the LQR fallback: WARN; else OK "tracking".
   SupervisorLevel health(const char** summary) const;
