@@ -53,10 +53,11 @@ if(CATKIN_ENABLE_TESTING)
     set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_sim_transport.test PROPERTIES COST 30)
     # Bad starts of a driver (pfc_scenario.stack.start_positions): refused world, unknown vehicle.
     add_rostest(test/scenarios/start_positions.test DEPENDENCIES pfc_world_nodelet)
-    # N + 1 ROS masters (world, four vehicles) beside rostest's own: alone as well.
+    # N + 1 ROS masters (world, four vehicles) beside rostest's own, in lockstep like the rest;
+    # the longest entry: it starts first.
     add_rostest(test/sim_transport_n.test DEPENDENCIES ${PFC_SCENARIO_NODELETS} pfc_flight_recorder_nodelet)
     set_tests_properties(_ctest_${PROJECT_NAME}_rostest_test_sim_transport_n.test
-      PROPERTIES RUN_SERIAL TRUE)
+      PROPERTIES COST 120)
     # A refused configuration ends a scenario launch at once, non-zero, naming the key.
     add_test(NAME pfc_refused_launch
       COMMAND /usr/bin/python3 ${PROJECT_SOURCE_DIR}/test/launch/check_refused_launch.py
