@@ -277,24 +277,31 @@ TEST_F(BridgeBadInput, PlannedRestartAndShutdownAreWarningsAnUnplannedStopAnErro
   status(pfc_lcm::world_status_t::RUNNING, "");
   ASSERT_TRUE(stream_until("streaming")) << ros_side.bridge_message;
 
-  // The planned stop: no more states (the world is down for the restart).
-  const long stale_before = ros_side.value("stale_events");
-  status(pfc_lcm::world_status_t::STOPPED_FOR_RESTART,
-         "world_restart at step 1234: checkpoint written to planned.checkpoint");
-  EXPECT_TRUE(diagnosed(Diag::WARN, "the world stopped for a planned restart"))
-      << ros_side.bridge_level << " " << ros_side.bridge_message;
-  EXPECT_EQ(ros_side.value("world_state"), 4);
-  // The stream goes stale (50 ms) while the world is down: still a WARN.
-  ASSERT_TRUE(waitFor([&] { return ros_side.value("stale_events") > stale_before; }));
-  ros::WallDuration(1.2).sleep();  // past stale_wall_timeout and the next 1 Hz report
-  EXPECT_TRUE(diagnosed(Diag::WARN, "the world stopped for a planned restart"))
-      << ros_side.bridge_level << " " << ros_side.bridge_message;
-  EXPECT_TRUE(waitFor([&] { return !ros_side.levelsOf("planned.checkpoint").empty(); }));
-  EXPECT_EQ(ros_side.levelsOf("planned.checkpoint"), std::vector<int>{Log::WARN});
-  EXPECT_TRUE(waitFor([&] {
-    return !ros_side.levelsOf("state stream paused for the world's planned restart").empty();
-  }));
-  for (const int level : ros_side.levelsOf("state stream paused")) EXPECT_EQ(level, Log::WARN);
+  // An announced stop: no more states; the status, the stale stream after it (50 ms, then
+  // past stale_wall_timeout and the next 1 Hz report) and their log lines are all WARNs.
+  const auto expect_announced_stop = [&](int8_t state, const std::string& detail,
+                                         const std::string& summary,
+                                         const std::string& stale_line) {
+    const long stale_before = ros_side.value("stale_events");
+    status(state, detail);
+    EXPECT_TRUE(diagnosed(Diag::WARN, summary))
+        << ros_side.bridge_level << " " << ros_side.bridge_message;
+    EXPECT_EQ(ros_side.value("world_state"), state);
+    ASSERT_TRUE(waitFor([&] { return ros_side.value("stale_events") > stale_before; }));
+    ros::WallDuration(1.2).sleep();
+    EXPECT_TRUE(diagnosed(Diag::WARN, summary))
+        << ros_side.bridge_level << " " << ros_side.bridge_message;
+    EXPECT_TRUE(waitFor([&] { return !ros_side.levelsOf(detail).empty(); }));
+    EXPECT_EQ(ros_side.levelsOf(detail), std::vector<int>{Log::WARN});
+    EXPECT_TRUE(waitFor([&] { return !ros_side.levelsOf(stale_line).empty(); }));
+    for (const int level : ros_side.levelsOf(stale_line)) EXPECT_EQ(level, Log::WARN);
+  };
+
+  // The planned stop (the world is down for the restart).
+  expect_announced_stop(pfc_lcm::world_status_t::STOPPED_FOR_RESTART,
+                        "world_restart at step 1234: checkpoint written to planned.checkpoint",
+                        "the world stopped for a planned restart",
+                        "state stream paused for the world's planned restart");
 
   // The restored world runs again.
   status(pfc_lcm::world_status_t::RUNNING, "");
@@ -317,23 +324,11 @@ TEST_F(BridgeBadInput, PlannedRestartAndShutdownAreWarningsAnUnplannedStopAnErro
   EXPECT_TRUE(stream_until("the world stopped")) << ros_side.bridge_message;  // not stale
   EXPECT_EQ(ros_side.bridge_level, Diag::ERROR);
 
-  // An announced shutdown (a scenario's end): no more states, a WARN, also once stale.
+  // An announced shutdown (a scenario's end).
   status(pfc_lcm::world_status_t::RUNNING, "");
   ASSERT_TRUE(stream_until("streaming")) << ros_side.bridge_message;
-  const long stale_at_shutdown = ros_side.value("stale_events");
-  status(pfc_lcm::world_status_t::STOPPED_SHUTDOWN, "shut down in the test");
-  EXPECT_TRUE(diagnosed(Diag::WARN, "the world shut down"))
-      << ros_side.bridge_level << " " << ros_side.bridge_message;
-  EXPECT_EQ(ros_side.value("world_state"), 3);
-  ASSERT_TRUE(waitFor([&] { return ros_side.value("stale_events") > stale_at_shutdown; }));
-  ros::WallDuration(1.2).sleep();  // past stale_wall_timeout and the next 1 Hz report
-  EXPECT_TRUE(diagnosed(Diag::WARN, "the world shut down"))
-      << ros_side.bridge_level << " " << ros_side.bridge_message;
-  EXPECT_TRUE(waitFor([&] { return !ros_side.levelsOf("shut down in the test").empty(); }));
-  EXPECT_EQ(ros_side.levelsOf("shut down in the test"), std::vector<int>{Log::WARN});
-  EXPECT_TRUE(waitFor(
-      [&] { return !ros_side.levelsOf("state stream ended: the world shut down").empty(); }));
-  for (const int level : ros_side.levelsOf("state stream ended")) EXPECT_EQ(level, Log::WARN);
+  expect_announced_stop(pfc_lcm::world_status_t::STOPPED_SHUTDOWN, "shut down in the test",
+                        "the world shut down", "state stream ended: the world shut down");
 }
 
 /// The test is firefly1 of the MujocoWorld "silent_world": it answers steps 0-9 with hover,
