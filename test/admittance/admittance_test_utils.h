@@ -26,6 +26,29 @@ inline AdmittanceVehicleState at(const AdmittancePose& p) {
   return v;
 }
 
+/// The FSM tests' controller at `control_rate` 1/dt: compliant translation (m 1.5, c 3, k 0,
+/// thresholds 1.0 / 0.6 N), limits far away, a 2 s calibration, landing at 5 N for 0.5 s and
+/// collisions at 20 N. Not validated: a test changes what it needs, then calls validate().
+inline AdmittanceParameters fsmTestParameters(double dt, bool auto_engage) {
+  AdmittanceParameters p;
+  p.control_rate = 1.0 / dt;
+  for (int i = 0; i < 3; ++i) {
+    p.axes[i].virtual_mass = 1.5;
+    p.axes[i].damping = 3.0;
+    p.axes[i].stiffness = 0.0;
+    p.axes[i].threshold_on = 1.0;
+    p.axes[i].threshold_off = 0.6;
+    p.axes[i].max_deviation = 10.0;
+    p.axes[i].max_speed = 2.0;
+  }
+  p.calibration.duration = 2.0;
+  p.calibration.auto_engage = auto_engage;
+  p.landing.force_threshold = 5.0;
+  p.landing.duration = 0.5;
+  p.collision.force_threshold = 20.0;
+  return p;
+}
+
 /// Parameters with safety limits far away, so the pure second-order law can be checked.
 inline AdmittanceAxisParameters unlimitedAxis(double m, double c, double k) {
   AdmittanceAxisParameters a;

@@ -9,6 +9,7 @@
 
 using namespace passive_force_control::admittance;
 using passive_force_control::admittance::test::at;
+using passive_force_control::admittance::test::fsmTestParameters;
 using passive_force_control::admittance::test::hoverPose;
 using passive_force_control::model::wrapAngle;
 
@@ -17,25 +18,10 @@ namespace {
 constexpr double kDt = 0.01;
 
 AdmittanceParameters testParameters() {
-  AdmittanceParameters p;
-  p.control_rate = 1.0 / kDt;
-  for (int i = 0; i < 3; ++i) {
-    p.axes[i].virtual_mass = 1.5;
-    p.axes[i].damping = 3.0;
-    p.axes[i].stiffness = 0.0;
-    p.axes[i].threshold_on = 1.0;
-    p.axes[i].threshold_off = 0.6;
-    p.axes[i].max_deviation = 10.0;
-    p.axes[i].max_speed = 2.0;
-  }
+  AdmittanceParameters p = fsmTestParameters(kDt, /*auto_engage=*/false);
   p.axes[kAxisYaw].threshold_on = 0.15;
   p.axes[kAxisYaw].threshold_off = 0.1;
   p.axes[kAxisYaw].max_deviation = 10.0;
-  p.calibration.duration = 2.0;
-  p.calibration.auto_engage = false;
-  p.landing.force_threshold = 5.0;
-  p.landing.duration = 0.5;
-  p.collision.force_threshold = 20.0;
   p.validate();
   return p;
 }

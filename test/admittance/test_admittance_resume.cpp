@@ -12,6 +12,7 @@
 
 using namespace passive_force_control::admittance;
 using passive_force_control::admittance::test::at;
+using passive_force_control::admittance::test::fsmTestParameters;
 using passive_force_control::admittance::test::hoverPose;
 
 namespace {
@@ -21,22 +22,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const std::string kRun = "7e0c1b2a-restart-test";
 
 AdmittanceParameters testParameters() {
-  AdmittanceParameters p;
-  p.control_rate = 1.0 / kDt;
-  for (int i = 0; i < 3; ++i) {
-    p.axes[i].virtual_mass = 1.5;
-    p.axes[i].damping = 3.0;
-    p.axes[i].stiffness = 0.0;
-    p.axes[i].threshold_on = 1.0;
-    p.axes[i].threshold_off = 0.6;
-    p.axes[i].max_deviation = 10.0;
-    p.axes[i].max_speed = 2.0;
-  }
-  p.calibration.duration = 2.0;
-  p.calibration.auto_engage = true;
-  p.landing.force_threshold = 5.0;
-  p.landing.duration = 0.5;  // the airborne check: 50 steps
-  p.collision.force_threshold = 20.0;
+  AdmittanceParameters p = fsmTestParameters(kDt, /*auto_engage=*/true);  // landing: 50 steps
   p.validate();
   return p;
 }
