@@ -63,9 +63,9 @@ TEST(FaultSchedule, ParsesEveryField) {
   EXPECT_EQ(f.target, "firefly2");
   EXPECT_EQ(f.direction, Eigen::Vector3d(0, 1, 0));
   EXPECT_EQ(parse("{name: rotor_failure, rotor: 3}").rotor, 3);
-  for (const char* name :
-       {"gust", "rotor_efficiency", "rotor_failure", "odometry_dropout", "odometry_jump",
-        "wire_break", "lcm_loss", "lcm_delay", "wind", "wire_snag", "stack_restart"}) {
+  for (const char* name : {"gust", "rotor_efficiency", "rotor_failure", "odometry_dropout",
+                           "odometry_jump", "wire_break", "lcm_loss", "lcm_delay", "wind",
+                           "wire_snag", "stack_restart", "world_restart"}) {
     FaultKind kind;
     ASSERT_TRUE(faultKindFromString(name, &kind)) << name;
     EXPECT_STREQ(toString(kind), name);
@@ -120,6 +120,18 @@ TEST(FaultSchedule, BadEntriesAreRefusedNamingTheKey) {
   EXPECT_EQ(refusedKey("{name: stack_restart, duration: .inf}"), "faults[0].duration");
   EXPECT_EQ(refusedKey("{name: stack_restart, duration: 2, magnitude: 1}"), "faults[0].magnitude");
   EXPECT_EQ(refusedKey("{name: stack_restart, duration: 30, target: firefly2}"), "(accepted)");
+  // The world's restart: a wall-clock outage of (0, 30] s after a step the world ran, of the
+  // whole world (no target, no magnitude).
+  EXPECT_EQ(refusedKey("{name: world_restart, start: 7}"), "faults[0].duration");
+  EXPECT_EQ(refusedKey("{name: world_restart, start: 7, duration: -1}"), "faults[0].duration");
+  EXPECT_EQ(refusedKey("{name: world_restart, start: 7, duration: 30.5}"), "faults[0].duration");
+  EXPECT_EQ(refusedKey("{name: world_restart, start: 7, duration: .nan}"), "faults[0].duration");
+  EXPECT_EQ(refusedKey("{name: world_restart, duration: 2}"), "faults[0].start");  // start 0
+  EXPECT_EQ(refusedKey("{name: world_restart, start: 7, duration: 2, magnitude: 1}"),
+            "faults[0].magnitude");
+  EXPECT_EQ(refusedKey("{name: world_restart, start: 7, duration: 2, target: firefly1}"),
+            "faults[0].target");
+  EXPECT_EQ(refusedKey("{name: world_restart, start: 7, duration: 30}"), "(accepted)");
   EXPECT_EQ(refusedKey("{name: gust, magnitude: abc}"), "faults[0].magnitude");
   EXPECT_EQ(refusedKey("{name: gust, magnitude: 3}"), "(accepted)");
 }
